@@ -1,0 +1,80 @@
+#pragma once
+
+#include "ffRBFInterpolant.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace foldfree
+{
+
+/** \class CompositeMap
+ * \brief The deformation the iteration built: x -> x + delta_k Delta u_k(x) applied for k = 1..K in order,
+ * kept step by step so it can be evaluated at any point (other grids, mesh vertices, landmarks) together with
+ * its Jacobian by the chain rule J = prod_k (I + delta_k G_k(x_k)) (Sec. 4.2 steps 4-5).
+ * \ingroup FoldFreeCore
+ */
+template <unsigned int VDimension>
+class CompositeMap
+{
+public:
+  using PointMatrixType = PointMatrix<VDimension>;
+  using VectorType = foldfree::VectorType<VDimension>;
+  using MatrixType = SquareMatrixType<VDimension>;
+
+  struct Step
+  {
+    RBFInterpolant<VDimension> Interpolant;
+    double StepLength{ 1.0 };
+  };
+
+  void
+  AppendStep(RBFInterpolant<VDimension> interpolant, double stepLength)
+  {
+    m_Steps.push_back(Step{ std::move(interpolant), stepLength });
+  }
+
+  std::size_t
+  GetNumberOfSteps() const
+  {
+    return m_Steps.size();
+  }
+
+  const Step &
+  GetStep(std::size_t index) const
+  {
+    return m_Steps.at(index);
+  }
+
+  /** The image of x. */
+  VectorType
+  TransformPoint(const VectorType & x) const;
+
+  /** The image of x and the Jacobian of the map at x (chain rule). At a biharmonic centre the cusp term is
+   * taken as 0 (the mean of the one-sided derivatives).
+   */
+  VectorType
+  TransformPoint(const VectorType & x, MatrixType & jacobian) const;
+
+  /** Images of all rows of `points` (multi-threaded).
+   * @param[in] points  #P by VDimension
+   * @return            #P by VDimension images
+   */
+  PointMatrixType
+  TransformPoints(const PointMatrixType & points) const;
+
+  /** Jacobian determinants of the map at all rows of `points` (multi-threaded), from the chain rule. */
+  Eigen::VectorXd
+  JacobianDeterminants(const PointMatrixType & points) const;
+
+private:
+  std::vector<Step> m_Steps{};
+};
+
+extern template class CompositeMap<2>;
+extern template class CompositeMap<3>;
+
+} // namespace foldfree
+
+#include "ffCompositeMap.hxx"

@@ -1,0 +1,11 @@
+foldfree_add_gtest_driver(Core
+  SOURCES
+    ffRadialKernelGTest.cxx
+    ffRBFInterpolantGTest.cxx
+    ffConstraintValidationGTest.cxx
+    ffStepLengthGTest.cxx
+    ffConstraintReroutingGTest.cxx
+    ffCompositeMapGTest.cxx
+    ffFoldoverFreeDeformationGTest.cxx
+    ffLandmarkPairTableGTest.cxx
+  LIBRARIES FoldFree::Core)
