@@ -7,3 +7,18 @@ target_compile_definitions(FoldFreeTesting INTERFACE
   FOLDFREE_DATA_DIR="${PROJECT_SOURCE_DIR}/Data"
   FOLDFREE_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+
+# Formatting is part of the test suite: every C++ source must match .clang-format (clang-format 14).
+find_program(FOLDFREE_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(FOLDFREE_CLANG_FORMAT)
+  file(GLOB_RECURSE foldfreeFormattedSources CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/Modules/*.h ${PROJECT_SOURCE_DIR}/Modules/*.hxx ${PROJECT_SOURCE_DIR}/Modules/*.cxx
+    ${PROJECT_SOURCE_DIR}/Applications/*.h ${PROJECT_SOURCE_DIR}/Applications/*.cxx
+    ${PROJECT_SOURCE_DIR}/Testing/*.h ${PROJECT_SOURCE_DIR}/Testing/*.cxx)
+  add_test(NAME Style.ClangFormat
+    COMMAND ${FOLDFREE_CLANG_FORMAT} --dry-run -Werror ${foldfreeFormattedSources}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Style.ClangFormat PROPERTIES LABELS Style)
+else()
+  message(STATUS "clang-format not found: the Style.ClangFormat test is not registered")
+endif()

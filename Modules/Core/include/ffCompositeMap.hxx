@@ -43,7 +43,8 @@ CompositeMap<VDimension>::TransformPoints(const PointMatrixType & points) const 
 {
   PointMatrixType images(points.rows(), VDimension);
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 512),
-                    [&](const tbb::blocked_range<Eigen::Index> & range) {
+                    [&](const tbb::blocked_range<Eigen::Index> & range)
+                    {
                       for (Eigen::Index k = range.begin(); k != range.end(); ++k)
                       {
                         images.row(k) = TransformPoint(points.row(k).transpose()).transpose();
@@ -58,7 +59,8 @@ CompositeMap<VDimension>::JacobianDeterminants(const PointMatrixType & points) c
 {
   Eigen::VectorXd determinants(points.rows());
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 512),
-                    [&](const tbb::blocked_range<Eigen::Index> & range) {
+                    [&](const tbb::blocked_range<Eigen::Index> & range)
+                    {
                       MatrixType jacobian;
                       for (Eigen::Index k = range.begin(); k != range.end(); ++k)
                       {

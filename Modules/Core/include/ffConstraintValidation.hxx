@@ -56,7 +56,7 @@ ValidateConstraintPoints(const PointMatrix<VDimension> & points, std::string_vie
   const Eigen::Matrix<double, Eigen::Dynamic, static_cast<int>(VDimension)> centred =
     points.rowwise() - centroid.transpose();
   const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, static_cast<int>(VDimension)>> svd(centred,
-                                                                                                 Eigen::ComputeFullV);
+                                                                                                  Eigen::ComputeFullV);
   const auto & singular = svd.singularValues();
   if (singular(VDimension - 1) <= 1e-9 * singular(0))
   {
@@ -64,8 +64,8 @@ ValidateConstraintPoints(const PointMatrix<VDimension> & points, std::string_vie
     std::ostringstream message;
     message << role << ": all " << count << " points (0 to " << count - 1 << ") lie on one "
             << (VDimension == 2 ? "line" : "plane") << " through (" << centroid.transpose() << ") with normal ("
-            << normal.transpose() << "); the affine part of the RBF system needs points that span "
-            << VDimension << " dimensions";
+            << normal.transpose() << "); the affine part of the RBF system needs points that span " << VDimension
+            << " dimensions";
     throw InputError(message.str());
   }
 }

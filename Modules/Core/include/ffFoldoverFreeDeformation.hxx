@@ -124,11 +124,11 @@ FoldoverFreeDeformation<VDimension>::Solve(const PointMatrixType & samples,
     const double minimumDeterminant = tbb::parallel_reduce(
       tbb::blocked_range<Eigen::Index>(0, result.Positions.rows(), 4096),
       1.0,
-      [&](const tbb::blocked_range<Eigen::Index> & range, double minimum) {
+      [&](const tbb::blocked_range<Eigen::Index> & range, double minimum)
+      {
         for (Eigen::Index k = range.begin(); k != range.end(); ++k)
         {
-          const double determinant =
-            EvaluateDeterminantPolynomial(evaluation.DeterminantCoefficients.row(k), delta);
+          const double determinant = EvaluateDeterminantPolynomial(evaluation.DeterminantCoefficients.row(k), delta);
           minimum = std::min(minimum, determinant);
           result.LogJacobianDeterminant(k) += std::log(determinant);
           result.Positions.row(k) += delta * evaluation.Displacement.row(k);
@@ -140,8 +140,8 @@ FoldoverFreeDeformation<VDimension>::Solve(const PointMatrixType & samples,
     {
       // Gerschgorin forbids this for delta below the bound; reaching it means a broken invariant, not bad input.
       std::ostringstream message;
-      message << "foldover-free invariant violated: det(I + delta G) = " << minimumDeterminant << " at delta "
-              << delta << " (bound " << bound << ")";
+      message << "foldover-free invariant violated: det(I + delta G) = " << minimumDeterminant << " at delta " << delta
+              << " (bound " << bound << ")";
       throw std::logic_error(message.str());
     }
     constraints += delta * displacement;

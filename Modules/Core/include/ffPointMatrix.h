@@ -18,7 +18,6 @@ template <unsigned int VDimension>
 using SquareMatrixType = Eigen::Matrix<double, static_cast<int>(VDimension), static_cast<int>(VDimension)>;
 
 /** A dimension-free, copy-free view of a PointMatrix, for interfaces shared by 2-D and 3-D code. */
-using PointMatrixRef =
-  Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+using PointMatrixRef = Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
 } // namespace foldfree

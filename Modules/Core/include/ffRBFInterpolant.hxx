@@ -185,10 +185,13 @@ RBFInterpolant<VDimension>::EvaluateWithGradient(const VectorType & x,
   // Row-major scratch so the loop writes G(i, k) at i * D + k whatever Eigen's storage order.
   std::array<double, VDimension * VDimension> g{};
   const double parameter = m_Kernel.ProfileParameter();
-  DispatchKernelProfile(m_Kernel, [&](auto profile) {
-    detail::AccumulateRadialTerms<VDimension, decltype(profile)>(
-      m_CentreComponents, m_WeightComponents, parameter, x.data(), u.data(), g.data(), cuspBound.data());
-  });
+  DispatchKernelProfile(
+    m_Kernel,
+    [&](auto profile)
+    {
+      detail::AccumulateRadialTerms<VDimension, decltype(profile)>(
+        m_CentreComponents, m_WeightComponents, parameter, x.data(), u.data(), g.data(), cuspBound.data());
+    });
   for (unsigned int i = 0; i < VDimension; ++i)
   {
     for (unsigned int k = 0; k < VDimension; ++k)

@@ -39,7 +39,7 @@ struct ThinPlateSplineProfile
   {
     const bool positive = r2 > 0.0;
     const double logR2 = std::log(positive ? r2 : 1.0);
-    phi = 0.5 * r2 * logR2;              // r^2 log r
+    phi = 0.5 * r2 * logR2;                // r^2 log r
     factor = positive ? logR2 + 1.0 : 0.0; // (2 r log r + r) / r
   }
 };

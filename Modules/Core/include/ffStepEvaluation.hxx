@@ -24,7 +24,8 @@ EvaluateStep(const RBFInterpolant<VDimension> & interpolant, const PointMatrix<V
   evaluation.StepLengthBound = tbb::parallel_reduce(
     tbb::blocked_range<Eigen::Index>(0, count, 1024),
     std::numeric_limits<double>::infinity(),
-    [&](const tbb::blocked_range<Eigen::Index> & range, double bound) {
+    [&](const tbb::blocked_range<Eigen::Index> & range, double bound)
+    {
       VectorT u;
       MatrixT gradient;
       VectorT cusp;
@@ -51,7 +52,8 @@ StepLengthBound(const RBFInterpolant<VDimension> & interpolant, const PointMatri
   return tbb::parallel_reduce(
     tbb::blocked_range<Eigen::Index>(0, points.rows(), 1024),
     std::numeric_limits<double>::infinity(),
-    [&](const tbb::blocked_range<Eigen::Index> & range, double bound) {
+    [&](const tbb::blocked_range<Eigen::Index> & range, double bound)
+    {
       VectorT u;
       MatrixT gradient;
       VectorT cusp;

@@ -9,8 +9,7 @@
 namespace foldfree
 {
 
-AtomicOutputFile::AtomicOutputFile(std::string path)
-  : m_Path(std::move(path))
+AtomicOutputFile::AtomicOutputFile(std::string path) : m_Path(std::move(path))
 {
   std::random_device device;
   m_TemporaryPath = m_Path + ".tmp-" + std::to_string(device());

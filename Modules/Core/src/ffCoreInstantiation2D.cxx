@@ -2,6 +2,7 @@
 // the extern template declarations and do not compile the hot loops again.
 #include "ffCompositeMap.h"
 #include "ffFoldoverFreeDeformation.h"
+#include "ffOneShotDeformation.h"
 #include "ffRBFInterpolant.h"
 #include "ffStepEvaluation.h"
 
@@ -15,4 +16,9 @@ template StepEvaluation<2>
 EvaluateStep<2>(const RBFInterpolant<2> &, const PointMatrix<2> &);
 template double
 StepLengthBound<2>(const RBFInterpolant<2> &, const PointMatrix<2> &);
+template Eigen::VectorXd
+OneShotJacobianDeterminants<2>(const PointMatrix<2> &,
+                               const PointMatrix<2> &,
+                               const RadialKernel &,
+                               const PointMatrix<2> &);
 } // namespace foldfree

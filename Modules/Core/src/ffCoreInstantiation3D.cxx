@@ -2,6 +2,7 @@
 // the extern template declarations and do not compile the hot loops again.
 #include "ffCompositeMap.h"
 #include "ffFoldoverFreeDeformation.h"
+#include "ffOneShotDeformation.h"
 #include "ffRBFInterpolant.h"
 #include "ffStepEvaluation.h"
 
@@ -15,4 +16,9 @@ template StepEvaluation<3>
 EvaluateStep<3>(const RBFInterpolant<3> &, const PointMatrix<3> &);
 template double
 StepLengthBound<3>(const RBFInterpolant<3> &, const PointMatrix<3> &);
+template Eigen::VectorXd
+OneShotJacobianDeterminants<3>(const PointMatrix<3> &,
+                               const PointMatrix<3> &,
+                               const RadialKernel &,
+                               const PointMatrix<3> &);
 } // namespace foldfree

@@ -11,7 +11,8 @@ void
 FoldoverFreeDeformationOptions::Validate() const
 {
   Kernel.Validate();
-  const auto require = [](bool condition, const char * option, double value, const char * range) {
+  const auto require = [](bool condition, const char * option, double value, const char * range)
+  {
     if (!condition)
     {
       std::ostringstream message;

@@ -60,7 +60,8 @@ ReadLandmarkPairTable(const std::string & path)
   {
     throw InputError("cannot read landmark file '" + path + "': it does not exist or is not readable");
   }
-  const auto fail = [&](std::size_t line, const std::string & what) {
+  const auto fail = [&](std::size_t line, const std::string & what)
+  {
     std::ostringstream message;
     message << "landmark file '" << path << "'";
     if (line > 0)
@@ -130,8 +131,7 @@ ReadLandmarkPairTable(const std::string & path)
     const std::vector<std::string> fields = SplitFields(trimmed);
     if (fields.size() != header.size())
     {
-      fail(lineNumber,
-           std::to_string(fields.size()) + " fields, but the header has " + std::to_string(header.size()));
+      fail(lineNumber, std::to_string(fields.size()) + " fields, but the header has " + std::to_string(header.size()));
     }
     std::vector<double> values;
     for (std::size_t c : coordinateColumns)

@@ -78,12 +78,14 @@ RadialKernel::ProfileParameter() const
 double
 RadialKernel::Value(double r) const
 {
-  return DispatchKernelProfile(*this, [&](auto profile) {
-    double phi = 0.0;
-    double factor = 0.0;
-    profile.Evaluate(r * r, ProfileParameter(), phi, factor);
-    return phi;
-  });
+  return DispatchKernelProfile(*this,
+                               [&](auto profile)
+                               {
+                                 double phi = 0.0;
+                                 double factor = 0.0;
+                                 profile.Evaluate(r * r, ProfileParameter(), phi, factor);
+                                 return phi;
+                               });
 }
 
 double
@@ -93,12 +95,14 @@ RadialKernel::Derivative(double r) const
   {
     return DerivativeAtZero();
   }
-  return DispatchKernelProfile(*this, [&](auto profile) {
-    double phi = 0.0;
-    double factor = 0.0;
-    profile.Evaluate(r * r, ProfileParameter(), phi, factor);
-    return factor * r;
-  });
+  return DispatchKernelProfile(*this,
+                               [&](auto profile)
+                               {
+                                 double phi = 0.0;
+                                 double factor = 0.0;
+                                 profile.Evaluate(r * r, ProfileParameter(), phi, factor);
+                                 return factor * r;
+                               });
 }
 
 std::string

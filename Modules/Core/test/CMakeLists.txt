@@ -6,6 +6,7 @@ foldfree_add_gtest_driver(Core
     ffStepLengthGTest.cxx
     ffConstraintReroutingGTest.cxx
     ffCompositeMapGTest.cxx
+    ffOneShotDeformationGTest.cxx
     ffFoldoverFreeDeformationGTest.cxx
     ffLandmarkPairTableGTest.cxx
   LIBRARIES FoldFree::Core)

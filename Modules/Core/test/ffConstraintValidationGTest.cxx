@@ -45,8 +45,7 @@ TEST(ConstraintValidation, NamesCoincidentPoints)
 {
   PointMatrix<3> points = Tetrahedron();
   points.row(4) = points.row(1);
-  const std::string message =
-    InputErrorOf([&] { foldfree::ValidateConstraintPoints<3>(points, "source landmarks"); });
+  const std::string message = InputErrorOf([&] { foldfree::ValidateConstraintPoints<3>(points, "source landmarks"); });
   EXPECT_NE(message.find("source landmarks"), std::string::npos) << message;
   EXPECT_NE(message.find("points 1 and 4 coincide"), std::string::npos) << message;
 }

@@ -4,7 +4,6 @@
 // (60 landmarks uniform in a cube of side 80, displacements uniform in +-10 per axis), and the swap case.
 
 #include "ffPointMatrix.h"
-#include "ffRBFInterpolant.h"
 #include "ffRadialKernel.h"
 
 #include <random>
@@ -88,27 +87,6 @@ SwapCase()
   landmarks.Target = landmarks.Source;
   landmarks.Target.row(corners).swap(landmarks.Target.row(corners + 1));
   return landmarks;
-}
-
-/** Jacobian determinants of the one-shot RBF x -> x + Delta u(x) (a single solve, no iteration: what ITK's
- * kernel transforms do) at `points`. */
-template <unsigned int VDimension>
-Eigen::VectorXd
-OneShotDeterminants(const LandmarkCase<VDimension> & landmarks,
-                    const RadialKernel & kernel,
-                    const PointMatrix<VDimension> & points)
-{
-  RBFInterpolant<VDimension> interpolant;
-  interpolant.Fit(landmarks.Source, landmarks.Target - landmarks.Source, kernel);
-  Eigen::VectorXd determinants(points.rows());
-  VectorType<VDimension> u;
-  SquareMatrixType<VDimension> gradient;
-  for (Eigen::Index k = 0; k < points.rows(); ++k)
-  {
-    interpolant.EvaluateWithGradient(points.row(k).transpose(), u, gradient);
-    determinants(k) = (SquareMatrixType<VDimension>::Identity() + gradient).determinant();
-  }
-  return determinants;
 }
 
 inline std::vector<RadialKernel>

@@ -1,5 +1,6 @@
 #include "ffFoldoverFreeDeformation.h"
 #include "ffInputError.h"
+#include "ffOneShotDeformation.h"
 
 #include "ffCoreTestCases.h"
 
@@ -85,7 +86,8 @@ ExpectRandomCasesFoldoverFree(double side, int gridPerAxis, unsigned int seed)
       const auto landmarks = foldfree::testing::RandomLandmarkCase<VDimension>(random, 60, side);
       const std::string what = std::to_string(VDimension) + "-D " + kernel.Describe() + " case " + std::to_string(c);
 
-      const Eigen::VectorXd oneShot = foldfree::testing::OneShotDeterminants<VDimension>(landmarks, kernel, grid);
+      const Eigen::VectorXd oneShot =
+        foldfree::OneShotJacobianDeterminants<VDimension>(landmarks.Source, landmarks.Target, kernel, grid);
       oneShotFolded += oneShot.minCoeff() <= 0.0 ? 1 : 0;
 
       const auto start = std::chrono::steady_clock::now();
@@ -157,7 +159,10 @@ ExpectSwapResolved(const RadialKernel & kernel)
   const std::string what = std::to_string(VDimension) + "-D swap, " + kernel.Describe();
 
   // The one-shot RBF folds on the swap (DESIGN.md: every peer does).
-  EXPECT_LE((foldfree::testing::OneShotDeterminants<VDimension>(landmarks, kernel, grid).minCoeff()), 0.0) << what;
+  EXPECT_LE(
+    (foldfree::OneShotJacobianDeterminants<VDimension>(landmarks.Source, landmarks.Target, kernel, grid).minCoeff()),
+    0.0)
+    << what;
 
   const auto result = foldfree::DeformFoldoverFree<VDimension>(grid, landmarks.Source, landmarks.Target, options);
   EXPECT_TRUE(result.Converged) << what << ": " << result.StopReason;
@@ -228,7 +233,7 @@ TEST(FoldoverFreeDeformation, MatchesReferencePrototypeOnSwap)
     const auto landmarks = foldfree::testing::SwapCase<3>();
     const PointMatrix<3> grid = PrototypeGrid<3>(21);
     const auto result = foldfree::DeformFoldoverFree<3>(grid, landmarks.Source, landmarks.Target, options);
-    const std::vector<double> expected = { 0.46352589705646596, 0.623092546062474, 1.0,
+    const std::vector<double> expected = { 0.46352589705646596, 0.623092546062474,  1.0,
                                            0.4635258970564624,  0.6230925460624709, 1.0 };
     ASSERT_EQ(result.Iterations.size(), expected.size());
     for (std::size_t k = 0; k < expected.size(); ++k)
@@ -256,8 +261,7 @@ TEST(FoldoverFreeDeformation, CompositeMapReproducesIteratedPositionsAndDetermin
     ASSERT_GE(result.Map.GetNumberOfSteps(), 2u) << kernel.Describe();
     const PointMatrix<3> mapped = result.Map.TransformPoints(grid);
     EXPECT_LT((mapped - result.Positions).cwiseAbs().maxCoeff(), 1e-9) << kernel.Describe();
-    EXPECT_LT((result.Map.TransformPoints(landmarks.Source) - result.ConstraintPositions).cwiseAbs().maxCoeff(),
-              1e-9)
+    EXPECT_LT((result.Map.TransformPoints(landmarks.Source) - result.ConstraintPositions).cwiseAbs().maxCoeff(), 1e-9)
       << kernel.Describe();
     // The accumulated log det (determinant polynomial per step) equals log det of the chain-rule Jacobian.
     const Eigen::VectorXd determinants = result.Map.JacobianDeterminants(grid);
@@ -276,8 +280,9 @@ TEST(FoldoverFreeDeformation, StepLimiterShortensSteps)
   options.Kernel = { KernelType::ThinPlateSpline, 0.0 };
   options.MaximumIterations = 200;
   int calls = 0;
-  options.StepLimiter = [&](double proposed, const foldfree::PointMatrixRef & positions,
-                            const foldfree::PointMatrixRef & displacement) {
+  options.StepLimiter =
+    [&](double proposed, const foldfree::PointMatrixRef & positions, const foldfree::PointMatrixRef & displacement)
+  {
     ++calls;
     EXPECT_EQ(positions.rows(), grid.rows());
     EXPECT_EQ(displacement.rows(), grid.rows());

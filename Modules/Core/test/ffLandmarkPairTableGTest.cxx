@@ -79,7 +79,8 @@ TEST(LandmarkPairTable, NamesFileLineAndColumnOfBadInput)
   std::string message = ReadError((directory / "absent.csv").string());
   EXPECT_NE(message.find("absent.csv"), std::string::npos) << message;
 
-  const std::string missing = WriteFile(directory / "missing.csv", "fixed_x,fixed_y,fixed_z,moving_x,moving_y\n1,2,3,4,5\n");
+  const std::string missing =
+    WriteFile(directory / "missing.csv", "fixed_x,fixed_y,fixed_z,moving_x,moving_y\n1,2,3,4,5\n");
   message = ReadError(missing);
   EXPECT_NE(message.find("missing.csv' line 1: missing column 'moving_z'"), std::string::npos) << message;
 

@@ -129,8 +129,8 @@ TEST(RBFInterpolant, BoundsTheBiharmonicCuspAtItsCentres)
   // the cusp bound must be |lambda_j| per row, and 0 for a smooth kernel.
   std::mt19937 random(13);
   const auto landmarks = foldfree::testing::RandomLandmarkCase<3>(random, 10);
-  for (const RadialKernel & kernel : { RadialKernel{ KernelType::Biharmonic, 0.0 },
-                                       RadialKernel{ KernelType::ThinPlateSpline, 0.0 } })
+  for (const RadialKernel & kernel :
+       { RadialKernel{ KernelType::Biharmonic, 0.0 }, RadialKernel{ KernelType::ThinPlateSpline, 0.0 } })
   {
     RBFInterpolant<3> interpolant;
     interpolant.Fit(landmarks.Source, landmarks.Target - landmarks.Source, kernel);

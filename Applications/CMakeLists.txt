@@ -1,0 +1,24 @@
+# The foldfree command. Subcommands live in a library so the tests call them in-process (ANTs' pattern);
+# the executable is only the dispatch table in ffMain.cxx.
+add_library(FoldFreeApplications STATIC
+  src/ffCommand.cxx
+  src/ffDemoCommand.cxx
+  src/ffVersion.cxx)
+target_include_directories(FoldFreeApplications PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Core PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+string(REPLACE ";" " " foldfreeModuleList "${FOLDFREE_ENABLED_MODULES}")
+target_compile_definitions(FoldFreeApplications PRIVATE
+  FOLDFREE_VERSION="${PROJECT_VERSION}"
+  FOLDFREE_MODULES="${foldfreeModuleList}"
+  FOLDFREE_CMAKE_VERSION="${CMAKE_VERSION}"
+  FOLDFREE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  FOLDFREE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/Data")
+foldfree_target_defaults(FoldFreeApplications)
+
+add_executable(foldfree src/ffMain.cxx)
+target_link_libraries(foldfree PRIVATE FoldFreeApplications)
+foldfree_target_defaults(foldfree)
+
+if(BUILD_TESTING)
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,75 @@
+// The foldfree command: only the dispatch table. Each subcommand is a function in its own source file.
+#include "ffCommand.h"
+#include "ffDemoCommand.h"
+#include "ffVersion.h"
+
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+struct Subcommand
+{
+  const char * Name;
+  foldfree::CommandFunction Function;
+  const char * Summary;
+};
+
+constexpr Subcommand Subcommands[] = {
+  { "demo", foldfree::RunDemoCommand, "deform a regular grid with a landmark set and report det J (Core demo)" },
+};
+
+void
+PrintUsage(std::ostream & out)
+{
+  out << "foldfree " << foldfree::VersionString() << ": foldover-free landmark deformation\n\n"
+      << "usage: foldfree <command> [options]     (foldfree <command> --help for a command's options)\n\n"
+      << "commands:\n";
+  for (const Subcommand & command : Subcommands)
+  {
+    out << "  " << command.Name << std::string(12 - std::strlen(command.Name), ' ') << command.Summary << "\n";
+  }
+  out << "\noptions:\n"
+      << "  -h, --help          this text\n"
+      << "  --version           the FoldFree version\n"
+      << "  --extended-version  versions of FoldFree, its libraries and the compiler\n";
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  if (argc < 2)
+  {
+    PrintUsage(std::cerr);
+    return foldfree::ExitUsage;
+  }
+  const std::string first = argv[1];
+  if (first == "-h" || first == "--help" || first == "help")
+  {
+    PrintUsage(std::cout);
+    return foldfree::ExitSuccess;
+  }
+  if (first == "--version")
+  {
+    std::cout << "foldfree " << foldfree::VersionString() << "\n";
+    return foldfree::ExitSuccess;
+  }
+  if (first == "--extended-version")
+  {
+    std::cout << foldfree::ExtendedVersionString();
+    return foldfree::ExitSuccess;
+  }
+  for (const Subcommand & command : Subcommands)
+  {
+    if (first == command.Name)
+    {
+      return command.Function(std::vector<std::string>(argv + 2, argv + argc), std::cout, std::cerr);
+    }
+  }
+  std::cerr << "foldfree: unknown command '" << first << "'\n\n";
+  PrintUsage(std::cerr);
+  return foldfree::ExitUsage;
+}

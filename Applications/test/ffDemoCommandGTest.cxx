@@ -1,0 +1,178 @@
+#include "ffDemoCommand.h"
+#include "ffCommand.h"
+#include "ffLandmarkPairTable.h"
+
+#include "ffTestingHelpers.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace
+{
+struct CommandRun
+{
+  int Code{ -1 };
+  std::string Out;
+  std::string Err;
+};
+
+CommandRun
+RunDemo(const std::vector<std::string> & args)
+{
+  std::ostringstream out;
+  std::ostringstream err;
+  CommandRun run;
+  run.Code = foldfree::RunDemoCommand(args, out, err);
+  run.Out = out.str();
+  run.Err = err.str();
+  return run;
+}
+} // namespace
+
+TEST(DemoCommand, BundledDataConvergesWithoutFoldingWhereTheOneShotSplineFolds)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("DemoCommand.Bundled");
+  const std::string report = (directory / "report.json").string();
+  const CommandRun run = RunDemo({ "--grid-size", "25", "--report", report });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  EXPECT_NE(run.Out.find("converged after"), std::string::npos) << run.Out;
+
+  std::ifstream file(report);
+  const nlohmann::json json = nlohmann::json::parse(file);
+  EXPECT_TRUE(json.at("converged").get<bool>());
+  EXPECT_EQ(json.at("samples").get<int>(), 25 * 25 * 25);
+  EXPECT_EQ(json.at("landmark_pairs").get<int>(), 14);
+  EXPECT_LT(json.at("residual").get<double>(), json.at("tolerance").get<double>());
+  EXPECT_GT(json.at("min_det_j").get<double>(), 0.0);
+  EXPECT_EQ(json.at("folded_samples").get<int>(), 0);
+  EXPECT_GE(json.at("rerouted_pairs").get<int>(), 1);
+  EXPECT_EQ(json.at("iterations").size(), json.at("iterations").back().at("iteration").get<std::size_t>());
+  // The bundled set swaps two landmarks: the one-shot biharmonic spline folds, as DESIGN.md measured for ITK.
+  EXPECT_GT(json.at("one_shot").at("folded_samples").get<int>(), 0);
+  EXPECT_LT(json.at("one_shot").at("min_det_j").get<double>(), 0.0);
+}
+
+TEST(DemoCommand, RunsTwoDimensionalLandmarkFilesWithEveryKernel)
+{
+  for (const std::vector<std::string> & kernel :
+       { std::vector<std::string>{ "--kernel", "tps" },
+         std::vector<std::string>{ "--kernel", "biharmonic" },
+         std::vector<std::string>{ "--kernel", "gaussian", "--sigma", "30" },
+         std::vector<std::string>{ "--kernel", "wendland", "--support", "60" } })
+  {
+    std::vector<std::string> args = { "--landmarks",
+                                      foldfree::testing::DataPath("Landmarks/demo-swap-2d.csv"),
+                                      "--quiet" };
+    args.insert(args.end(), kernel.begin(), kernel.end());
+    const CommandRun run = RunDemo(args);
+    EXPECT_EQ(run.Code, foldfree::ExitSuccess) << kernel[1] << "\n" << run.Out << run.Err;
+    EXPECT_NE(run.Out.find("41^2 = 1681 grid samples"), std::string::npos) << run.Out;
+    EXPECT_NE(run.Out.find(", 0 folded"), std::string::npos) << run.Out;
+  }
+}
+
+TEST(DemoCommand, HelpExplainsEveryOption)
+{
+  const CommandRun run = RunDemo({ "--help" });
+  EXPECT_EQ(run.Code, foldfree::ExitSuccess);
+  for (const char * option : { "--landmarks",
+                               "--grid-size",
+                               "--margin",
+                               "--kernel",
+                               "--sigma",
+                               "--support",
+                               "--safety-factor",
+                               "--tolerance",
+                               "--max-iterations",
+                               "--no-reroute",
+                               "--no-one-shot",
+                               "--report",
+                               "--force",
+                               "--quiet" })
+  {
+    EXPECT_NE(run.Out.find(option), std::string::npos) << option << " missing from\n" << run.Out;
+  }
+}
+
+TEST(DemoCommand, UsageErrorsExitWithTwo)
+{
+  CommandRun run = RunDemo({ "--kernel", "cubic" });
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+  EXPECT_NE(run.Err.find("cubic"), std::string::npos) << run.Err;
+
+  run = RunDemo({ "--kernel", "gaussian" });
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+  EXPECT_NE(run.Err.find("--sigma"), std::string::npos) << run.Err;
+
+  run = RunDemo({ "--support", "10" });
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+  EXPECT_NE(run.Err.find("--support applies only to --kernel wendland"), std::string::npos) << run.Err;
+
+  run = RunDemo({ "--safety-factor", "1.5" });
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+
+  run = RunDemo({ "--landmarks", "no-such-file.csv" });
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+  EXPECT_NE(run.Err.find("no-such-file.csv"), std::string::npos) << run.Err;
+}
+
+TEST(DemoCommand, BadLandmarkFileFailsNamingFileAndLine)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("DemoCommand.BadFile");
+  const std::string landmarks = (directory / "bad.csv").string();
+  std::ofstream(landmarks) << "fixed_x,fixed_y,moving_x,moving_y\n0,0,1,1\n10,0,x,0\n";
+  const std::string report = (directory / "report.json").string();
+  CommandRun run = RunDemo({ "--landmarks", landmarks, "--report", report });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_NE(run.Err.find("bad.csv' line 3: column 'moving_x'"), std::string::npos) << run.Err;
+  EXPECT_FALSE(std::filesystem::exists(report));
+
+  // Coincident landmarks: named by index, no report written.
+  std::ofstream(landmarks, std::ios::trunc) << "fixed_x,fixed_y,moving_x,moving_y\n0,0,1,1\n10,0,10,1\n0,10,0,11\n"
+                                               "10,0,12,3\n";
+  run = RunDemo({ "--landmarks", landmarks, "--report", report });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_NE(run.Err.find("points 1 and 3 coincide"), std::string::npos) << run.Err;
+  EXPECT_FALSE(std::filesystem::exists(report));
+}
+
+TEST(DemoCommand, NeverOverwritesWithoutForceAndLeavesNoPartialReport)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("DemoCommand.Overwrite");
+  const std::string report = (directory / "report.json").string();
+  std::ofstream(report) << "keep me\n";
+  CommandRun run = RunDemo({ "--grid-size", "9", "--quiet", "--report", report });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_NE(run.Err.find("already exists"), std::string::npos) << run.Err;
+  EXPECT_EQ(foldfree::testing::ReadText(report), "keep me\n");
+
+  run = RunDemo({ "--grid-size", "9", "--quiet", "--report", report, "--force" });
+  EXPECT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  EXPECT_NE(foldfree::testing::ReadText(report).find("\"converged\": true"), std::string::npos);
+
+  const std::string unwritable = (directory / "missing-folder" / "report.json").string();
+  run = RunDemo({ "--grid-size", "9", "--quiet", "--report", unwritable });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_NE(run.Err.find("does not exist"), std::string::npos) << run.Err;
+  EXPECT_FALSE(std::filesystem::exists(unwritable));
+}
+
+TEST(DemoCommand, ReportsTargetsNotReachedWithoutRerouting)
+{
+  // With rerouting off the swap stalls (thesis Fig. 4-4): exit 1 and an honest residual, still no fold.
+  const auto directory = foldfree::testing::TestOutputDirectory("DemoCommand.NoReroute");
+  const std::string report = (directory / "report.json").string();
+  const CommandRun run =
+    RunDemo({ "--grid-size", "15", "--quiet", "--no-reroute", "--max-iterations", "300", "--report", report });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out;
+  EXPECT_NE(run.Out.find("NOT converged"), std::string::npos) << run.Out;
+  std::ifstream file(report);
+  const nlohmann::json json = nlohmann::json::parse(file);
+  EXPECT_FALSE(json.at("converged").get<bool>());
+  EXPECT_GT(json.at("residual").get<double>(), 1.0);
+  EXPECT_GT(json.at("min_det_j").get<double>(), 0.0);
+}
