@@ -69,6 +69,15 @@ public:
   JacobianDeterminants(const PointMatrixType & points) const;
 
 private:
+  // Maps `count` <= BlockWidth points (rows first..first+count of `points`) through every step, a block at a
+  // time so the RBF evaluation vectorises; writes images and, if `jacobians` is not null, Jacobians.
+  void
+  TransformBlock(const PointMatrixType & points,
+                 Eigen::Index first,
+                 int count,
+                 VectorType * images,
+                 MatrixType * jacobians) const;
+
   std::vector<Step> m_Steps{};
 };
 

@@ -75,6 +75,7 @@ FoldoverFreeDeformation<VDimension>::Solve(const PointMatrixType & samples,
   }
   std::set<std::pair<Eigen::Index, Eigen::Index>> everRerouted(plan.Pairs.begin(), plan.Pairs.end());
   unsigned int shortSteps = 0;
+  StepEvaluation<VDimension> evaluation;
   const bool limited = static_cast<bool>(options.StepLimiter);
 
   while (true)
@@ -107,7 +108,7 @@ FoldoverFreeDeformation<VDimension>::Solve(const PointMatrixType & samples,
 
     // Steps 2-3: displacement, gradient and step length at every sample and constraint point (Eq. 4.6, 4.7,
     // 4.15). The thesis checks only the constraint points; DESIGN.md measured folds that way.
-    StepEvaluation<VDimension> evaluation = EvaluateStep<VDimension>(interpolant, result.Positions);
+    EvaluateStep<VDimension>(interpolant, result.Positions, evaluation);
     const double bound = std::min(evaluation.StepLengthBound, StepLengthBound<VDimension>(interpolant, constraints));
     const double proposed = std::min(1.0, options.SafetyFactor * bound);
     double delta = proposed;

@@ -2,6 +2,7 @@
 
 #include "ffPointMatrix.h"
 #include "ffRadialKernel.h"
+#include "ffRadialTermsKernel.h"
 
 #include <array>
 #include <vector>
@@ -24,6 +25,7 @@ class RBFInterpolant
 {
 public:
   static constexpr unsigned int Dimension = VDimension;
+  static constexpr int BlockWidth = detail::RadialTermsBlockWidth;
   using PointMatrixType = PointMatrix<VDimension>;
   using VectorType = foldfree::VectorType<VDimension>;
   using MatrixType = SquareMatrixType<VDimension>;
@@ -51,6 +53,16 @@ public:
    */
   void
   EvaluateWithGradient(const VectorType & x, VectorType & u, MatrixType & gradient, VectorType & cuspBound) const;
+
+  /** Block form of EvaluateWithGradient for `count` <= BlockWidth samples, coordinate d of sample s in
+   * x[d][s]; writes u[s], gradient[s] and cuspBound[s] for s < count. The loop over centres vectorises over
+   * the samples of the block, which is how the multi-threaded passes evaluate. */
+  void
+  EvaluateBlock(const double (&x)[VDimension][BlockWidth],
+                int count,
+                VectorType * u,
+                MatrixType * gradient,
+                VectorType * cuspBound) const;
 
   /** As above, without the cusp bound. */
   void
@@ -96,6 +108,9 @@ public:
   }
 
 private:
+  detail::RadialTermsInput
+  KernelInput() const;
+
   RadialKernel m_Kernel{};
   PointMatrixType m_Centres{};
   PointMatrixType m_Weights{};

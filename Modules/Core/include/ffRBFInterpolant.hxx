@@ -12,81 +12,6 @@
 
 namespace foldfree
 {
-namespace detail
-{
-// Below this distance a sample counts as sitting on a biharmonic centre, where the direction (x - c)/r is
-// undefined and the cusp bound is used instead.
-constexpr double CuspRadius = 1e-9;
-
-// The hot loop: sum over centres j of lambda_j phi(r_j) and lambda_j (x - c_j)^T phi'(r_j)/r_j (Eq. 4.6, 4.7).
-// Fixed-size accumulators and an OpenMP SIMD reduction let the compiler vectorise over centres.
-template <unsigned int VDimension, typename TProfile>
-inline void
-AccumulateRadialTerms(const std::array<std::vector<double>, VDimension> & centres,
-                      const std::array<std::vector<double>, VDimension> & weights,
-                      double parameter,
-                      const double * x,
-                      double * u,
-                      double * gradient,
-                      double * cuspBound)
-{
-  constexpr unsigned int D = VDimension;
-  const int count = static_cast<int>(centres[0].size());
-  std::array<const double *, D> c{};
-  std::array<const double *, D> w{};
-  for (unsigned int k = 0; k < D; ++k)
-  {
-    c[k] = centres[k].data();
-    w[k] = weights[k].data();
-  }
-  double uSum[D] = {};
-  double gSum[D * D] = {};
-  double cuspSum[D] = {};
-  constexpr double cuspRadius2 = CuspRadius * CuspRadius;
-#pragma omp simd reduction(+ : uSum[:D], gSum[:D * D], cuspSum[:D])
-  for (int j = 0; j < count; ++j)
-  {
-    double d[D];
-    double r2 = 0.0;
-    for (unsigned int k = 0; k < D; ++k)
-    {
-      d[k] = x[k] - c[k][j];
-      r2 += d[k] * d[k];
-    }
-    double phi = 0.0;
-    double factor = 0.0;
-    TProfile::Evaluate(r2, parameter, phi, factor);
-    if constexpr (TProfile::HasCusp)
-    {
-      const bool atCentre = r2 < cuspRadius2;
-      factor = atCentre ? 0.0 : factor;
-      for (unsigned int i = 0; i < D; ++i)
-      {
-        cuspSum[i] += atCentre ? std::abs(w[i][j]) : 0.0;
-      }
-    }
-    for (unsigned int i = 0; i < D; ++i)
-    {
-      const double wi = w[i][j];
-      uSum[i] += wi * phi;
-      const double wf = wi * factor;
-      for (unsigned int k = 0; k < D; ++k)
-      {
-        gSum[i * D + k] += wf * d[k];
-      }
-    }
-  }
-  for (unsigned int i = 0; i < D; ++i)
-  {
-    u[i] = uSum[i];
-    cuspBound[i] = cuspSum[i];
-    for (unsigned int k = 0; k < D; ++k)
-    {
-      gradient[i * D + k] = gSum[i * D + k];
-    }
-  }
-}
-} // namespace detail
 
 template <unsigned int VDimension>
 void
@@ -176,27 +101,103 @@ RBFInterpolant<VDimension>::Evaluate(const VectorType & x) const -> VectorType
 }
 
 template <unsigned int VDimension>
+detail::RadialTermsInput
+RBFInterpolant<VDimension>::KernelInput() const
+{
+  detail::RadialTermsInput input;
+  input.Kernel = m_Kernel.Type;
+  input.ProfileParameter = m_Kernel.ProfileParameter();
+  input.NumberOfCentres = static_cast<int>(m_Centres.rows());
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    input.Centre[d] = m_CentreComponents[d].data();
+    input.Weight[d] = m_WeightComponents[d].data();
+  }
+  return input;
+}
+
+template <unsigned int VDimension>
+void
+RBFInterpolant<VDimension>::EvaluateBlock(const double (&x)[VDimension][BlockWidth],
+                                          int count,
+                                          VectorType * u,
+                                          MatrixType * gradient,
+                                          VectorType * cuspBound) const
+{
+  constexpr int W = BlockWidth;
+  constexpr int D = static_cast<int>(VDimension);
+  // Unused lanes repeat sample 0, so every lane computes something finite.
+  double padded[VDimension][W];
+  for (int d = 0; d < D; ++d)
+  {
+    for (int s = 0; s < W; ++s)
+    {
+      padded[d][s] = x[d][s < count ? s : 0];
+    }
+  }
+  const detail::RadialTermsInput input = KernelInput();
+  double uBlock[D * W];
+  double gBlock[D * D * W];
+  double cuspBlock[D * W];
+  if constexpr (VDimension == 2)
+  {
+    detail::AccumulateRadialTermsBlock2D(input, padded, uBlock, gBlock, cuspBlock);
+  }
+  else
+  {
+    static_assert(VDimension == 3, "the radial-term kernels are compiled for 2 and 3 dimensions");
+    detail::AccumulateRadialTermsBlock3D(input, padded, uBlock, gBlock, cuspBlock);
+  }
+  for (int s = 0; s < count; ++s)
+  {
+    VectorType position;
+    for (int d = 0; d < D; ++d)
+    {
+      position(d) = padded[d][s];
+    }
+    for (int i = 0; i < D; ++i)
+    {
+      u[s](i) = uBlock[i * W + s];
+      cuspBound[s](i) = cuspBlock[i * W + s];
+      for (int k = 0; k < D; ++k)
+      {
+        gradient[s](i, k) = gBlock[(i * D + k) * W + s];
+      }
+    }
+    u[s] += m_AffineMatrix * position + m_Translation;
+    gradient[s] += m_AffineMatrix;
+  }
+}
+
+template <unsigned int VDimension>
 void
 RBFInterpolant<VDimension>::EvaluateWithGradient(const VectorType & x,
                                                  VectorType & u,
                                                  MatrixType & gradient,
                                                  VectorType & cuspBound) const
 {
-  // Row-major scratch so the loop writes G(i, k) at i * D + k whatever Eigen's storage order.
-  std::array<double, VDimension * VDimension> g{};
-  const double parameter = m_Kernel.ProfileParameter();
-  DispatchKernelProfile(
-    m_Kernel,
-    [&](auto profile)
-    {
-      detail::AccumulateRadialTerms<VDimension, decltype(profile)>(
-        m_CentreComponents, m_WeightComponents, parameter, x.data(), u.data(), g.data(), cuspBound.data());
-    });
-  for (unsigned int i = 0; i < VDimension; ++i)
+  constexpr int D = static_cast<int>(VDimension);
+  const detail::RadialTermsInput input = KernelInput();
+  double position[VDimension];
+  for (int d = 0; d < D; ++d)
   {
-    for (unsigned int k = 0; k < VDimension; ++k)
+    position[d] = x(d);
+  }
+  double g[D * D];
+  if constexpr (VDimension == 2)
+  {
+    detail::AccumulateRadialTermsPoint2D(input, position, u.data(), g, cuspBound.data());
+  }
+  else
+  {
+    detail::AccumulateRadialTermsPoint3D(input, position, u.data(), g, cuspBound.data());
+  }
+  // g is row-major: G(i, k) at i * D + k whatever Eigen's storage order.
+  for (int i = 0; i < D; ++i)
+  {
+    for (int k = 0; k < D; ++k)
     {
-      gradient(i, k) = g[i * VDimension + k];
+      gradient(i, k) = g[i * D + k];
     }
   }
   u += m_AffineMatrix * x + m_Translation;

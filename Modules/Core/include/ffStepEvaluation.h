@@ -31,6 +31,14 @@ template <unsigned int VDimension>
 StepEvaluation<VDimension>
 EvaluateStep(const RBFInterpolant<VDimension> & interpolant, const PointMatrix<VDimension> & samples);
 
+/** As above, into `evaluation`, whose storage is reused when it already has the samples' size (the iteration
+ * calls this once per step on the same samples). */
+template <unsigned int VDimension>
+void
+EvaluateStep(const RBFInterpolant<VDimension> & interpolant,
+             const PointMatrix<VDimension> & samples,
+             StepEvaluation<VDimension> & evaluation);
+
 /** min over `points` of PointStepLength, without storing anything per point (e.g. at the constraint points). */
 template <unsigned int VDimension>
 double
@@ -40,6 +48,10 @@ extern template StepEvaluation<2>
 EvaluateStep<2>(const RBFInterpolant<2> &, const PointMatrix<2> &);
 extern template StepEvaluation<3>
 EvaluateStep<3>(const RBFInterpolant<3> &, const PointMatrix<3> &);
+extern template void
+EvaluateStep<2>(const RBFInterpolant<2> &, const PointMatrix<2> &, StepEvaluation<2> &);
+extern template void
+EvaluateStep<3>(const RBFInterpolant<3> &, const PointMatrix<3> &, StepEvaluation<3> &);
 extern template double
 StepLengthBound<2>(const RBFInterpolant<2> &, const PointMatrix<2> &);
 extern template double

@@ -2,33 +2,56 @@
 
 #include "ffPointMatrix.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace foldfree
 {
 
-/** The rigorous pointwise step length of Eq. 4.15 (DESIGN.md form): delta(x) = 1 / (sqrt(n) max_i ||G_i(x)||).
- * For delta < delta(x), Cauchy-Schwarz gives sum_j |delta G_ij| <= sqrt(n) delta ||G_i|| < 1, so I + delta G is
- * strictly diagonally dominant with positive diagonal and det(I + delta G) > 0 by Gerschgorin (Eq. 4.4).
- * cuspBound(i) is added to ||G_i|| (triangle inequality) where a biharmonic centre's one-sided gradient is
- * direction dependent; see RBFInterpolant::EvaluateWithGradient.
- * @return +infinity where G and cuspBound vanish.
- */
+/** max_i (||G_i(x)|| + cuspBound(i)): the gradient size the step length of Eq. 4.15 depends on. cuspBound(i)
+ * is added to ||G_i|| (triangle inequality) where a biharmonic centre's one-sided gradient is direction
+ * dependent; see RBFInterpolant::EvaluateWithGradient. */
 template <unsigned int VDimension>
 inline double
-PointStepLength(const SquareMatrixType<VDimension> & gradient, const VectorType<VDimension> & cuspBound)
+MaximumGradientRowNorm(const SquareMatrixType<VDimension> & gradient, const VectorType<VDimension> & cuspBound)
 {
+  if (cuspBound.isZero())
+  {
+    return std::sqrt(gradient.rowwise().squaredNorm().maxCoeff());
+  }
   double largest = 0.0;
   for (unsigned int i = 0; i < VDimension; ++i)
   {
     largest = std::max(largest, gradient.row(i).norm() + cuspBound(i));
   }
-  if (largest == 0.0)
+  return largest;
+}
+
+/** The rigorous step length of Eq. 4.15 (DESIGN.md form) from MaximumGradientRowNorm:
+ * delta = 1 / (sqrt(n) max_i ||G_i||). For delta below it, Cauchy-Schwarz gives
+ * sum_j |delta G_ij| <= sqrt(n) delta ||G_i|| < 1, so I + delta G is strictly diagonally dominant with positive
+ * diagonal and det(I + delta G) > 0 by Gerschgorin (Eq. 4.4). Taking it from the largest row norm over many
+ * points gives the minimum of the pointwise step lengths.
+ * @return +infinity where the gradient vanishes.
+ */
+template <unsigned int VDimension>
+inline double
+StepLengthFromRowNorm(double maximumRowNorm)
+{
+  if (maximumRowNorm == 0.0)
   {
     return std::numeric_limits<double>::infinity();
   }
-  return 1.0 / (std::sqrt(static_cast<double>(VDimension)) * largest);
+  return 1.0 / (std::sqrt(static_cast<double>(VDimension)) * maximumRowNorm);
+}
+
+/** delta(x) of Eq. 4.15 at one point. */
+template <unsigned int VDimension>
+inline double
+PointStepLength(const SquareMatrixType<VDimension> & gradient, const VectorType<VDimension> & cuspBound)
+{
+  return StepLengthFromRowNorm<VDimension>(MaximumGradientRowNorm<VDimension>(gradient, cuspBound));
 }
 
 /** Coefficients e_1..e_n of det(I + delta G) = 1 + sum_k e_k delta^k: the elementary symmetric functions of

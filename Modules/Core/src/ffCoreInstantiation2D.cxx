@@ -14,6 +14,8 @@ template struct DeformationResult<2>;
 template class FoldoverFreeDeformation<2>;
 template StepEvaluation<2>
 EvaluateStep<2>(const RBFInterpolant<2> &, const PointMatrix<2> &);
+template void
+EvaluateStep<2>(const RBFInterpolant<2> &, const PointMatrix<2> &, StepEvaluation<2> &);
 template double
 StepLengthBound<2>(const RBFInterpolant<2> &, const PointMatrix<2> &);
 template Eigen::VectorXd

@@ -14,6 +14,8 @@ template struct DeformationResult<3>;
 template class FoldoverFreeDeformation<3>;
 template StepEvaluation<3>
 EvaluateStep<3>(const RBFInterpolant<3> &, const PointMatrix<3> &);
+template void
+EvaluateStep<3>(const RBFInterpolant<3> &, const PointMatrix<3> &, StepEvaluation<3> &);
 template double
 StepLengthBound<3>(const RBFInterpolant<3> &, const PointMatrix<3> &);
 template Eigen::VectorXd
