@@ -6,6 +6,16 @@ add_library(FoldFreeApplications STATIC
   src/ffVersion.cxx)
 target_include_directories(FoldFreeApplications PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Core PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The image subcommands need the Registration module (ITK); without it the command has only `demo`.
+if(FOLDFREE_MODULE_Registration)
+  target_sources(FoldFreeApplications PRIVATE
+    src/ffImageCommandSupport.cxx
+    src/ffWarpCommand.cxx
+    src/ffTransformPointsCommand.cxx
+    src/ffJacobianCommand.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Registration)
+  target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_REGISTRATION)
+endif()
 string(REPLACE ";" " " foldfreeModuleList "${FOLDFREE_ENABLED_MODULES}")
 target_compile_definitions(FoldFreeApplications PRIVATE
   FOLDFREE_VERSION="${PROJECT_VERSION}"

@@ -199,15 +199,16 @@ function(foldfree_target_defaults target)
 endfunction()
 
 #[[
-foldfree_add_gtest_driver(<Module> SOURCES <files> [LIBRARIES <targets>])
+foldfree_add_gtest_driver(<Module> [NAME <Part>] SOURCES <files> [LIBRARIES <targets>])
 
-One GoogleTest driver per module, FoldFree<Module>GTestDriver, every test registered with CTest under the
-module's label so that `ctest -L <Module>` runs them. (gtest_discover_tests writes property values into its
-generated file unquoted, so a test gets one label here; end-to-end tests of the command add their own.)
+A GoogleTest driver FoldFree<Module><Part>GTestDriver, every test registered with CTest under the module's label
+so that `ctest -L <Module>` runs them. A module whose tests include heavy headers (ITK) splits them into parts, so
+that one part is rebuilt without the others. (gtest_discover_tests writes property values into its generated file
+unquoted, so a test gets one label here; end-to-end tests of the command add their own.)
 #]]
 function(foldfree_add_gtest_driver module)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES")
-  set(driver FoldFree${module}GTestDriver)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "NAME" "SOURCES;LIBRARIES")
+  set(driver FoldFree${module}${arg_NAME}GTestDriver)
   add_executable(${driver} ${arg_SOURCES})
   foldfree_target_defaults(${driver})
   target_link_libraries(${driver} PRIVATE ${arg_LIBRARIES} FoldFree::Testing GTest::gtest GTest::gtest_main)

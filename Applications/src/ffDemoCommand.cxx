@@ -1,6 +1,7 @@
 #include "ffDemoCommand.h"
 #include "ffAtomicOutputFile.h"
 #include "ffCommand.h"
+#include "ffCommandLine.h"
 #include "ffFoldoverFreeDeformation.h"
 #include "ffInputError.h"
 #include "ffLandmarkPairTable.h"
@@ -216,15 +217,9 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   app.add_flag("-f,--force", settings.Force, "Overwrite an existing report file");
   app.add_flag("-q,--quiet", settings.Quiet, "Do not print one line per iteration");
 
-  try
+  if (const auto done = ParseCommandLine(app, args, out, err))
   {
-    std::vector<std::string> reversed(args.rbegin(), args.rend());
-    app.parse(reversed);
-  }
-  catch (const CLI::ParseError & error)
-  {
-    const int code = app.exit(error, out, err);
-    return code == 0 ? ExitSuccess : ExitUsage;
+    return *done;
   }
 
   try

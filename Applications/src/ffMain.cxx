@@ -2,6 +2,11 @@
 #include "ffCommand.h"
 #include "ffDemoCommand.h"
 #include "ffVersion.h"
+#ifdef FOLDFREE_HAS_REGISTRATION
+#  include "ffJacobianCommand.h"
+#  include "ffTransformPointsCommand.h"
+#  include "ffWarpCommand.h"
+#endif
 
 #include <cstring>
 #include <iostream>
@@ -18,6 +23,11 @@ struct Subcommand
 };
 
 constexpr Subcommand Subcommands[] = {
+#ifdef FOLDFREE_HAS_REGISTRATION
+  { "warp", foldfree::RunWarpCommand, "warp an image onto landmarks without folding (det J > 0 at every voxel)" },
+  { "transform-points", foldfree::RunTransformPointsCommand, "map points through a saved transform or its inverse" },
+  { "jacobian", foldfree::RunJacobianCommand, "det J, folded voxels and SDlogJ of any displacement field" },
+#endif
   { "demo", foldfree::RunDemoCommand, "deform a regular grid with a landmark set and report det J (Core demo)" },
 };
 
@@ -29,7 +39,7 @@ PrintUsage(std::ostream & out)
       << "commands:\n";
   for (const Subcommand & command : Subcommands)
   {
-    out << "  " << command.Name << std::string(12 - std::strlen(command.Name), ' ') << command.Summary << "\n";
+    out << "  " << command.Name << std::string(18 - std::strlen(command.Name), ' ') << command.Summary << "\n";
   }
   out << "\noptions:\n"
       << "  -h, --help          this text\n"

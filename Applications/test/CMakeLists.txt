@@ -1,6 +1,15 @@
 foldfree_add_gtest_driver(Applications
   SOURCES ffDemoCommandGTest.cxx
   LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+if(FOLDFREE_MODULE_Registration)
+  # The image subcommands in-process: outputs, reports, and every bad-input case of DESIGN.md.
+  foldfree_add_gtest_driver(Applications NAME Warp
+    SOURCES ffWarpCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+  foldfree_add_gtest_driver(Applications NAME PointsAndJacobian
+    SOURCES ffTransformPointsCommandGTest.cxx ffJacobianCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+endif()
 
 # The installed command end to end, as the README runs it.
 add_test(NAME foldfree.Version COMMAND foldfree --version)
@@ -11,3 +20,12 @@ add_test(NAME foldfree.DemoOnBundledData COMMAND foldfree demo --quiet)
 set_tests_properties(foldfree.DemoOnBundledData PROPERTIES
   PASS_REGULAR_EXPRESSION "converged after [0-9]+ iterations.* 0 folded"
   LABELS "Applications;e2e")
+if(FOLDFREE_MODULE_Registration)
+  # The README's main job, end to end: Colin27 from mricron-data, the bundled swap landmarks, every output.
+  add_test(NAME foldfree.MainJobColin27
+    COMMAND bash ${PROJECT_SOURCE_DIR}/Applications/Scripts/warp-colin27.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/Testing/Temporary/MainJobColin27)
+  set_tests_properties(foldfree.MainJobColin27 PROPERTIES
+    PASS_REGULAR_EXPRESSION "converged after [0-9]+ iterations.*folded voxels 0.*outputs in"
+    LABELS "Applications;e2e")
+endif()

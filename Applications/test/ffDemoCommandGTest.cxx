@@ -2,6 +2,7 @@
 #include "ffCommand.h"
 #include "ffLandmarkPairTable.h"
 
+#include "ffCommandRun.h"
 #include "ffTestingHelpers.h"
 
 #include <gtest/gtest.h>
@@ -13,23 +14,12 @@
 
 namespace
 {
-struct CommandRun
-{
-  int Code{ -1 };
-  std::string Out;
-  std::string Err;
-};
+using foldfree::testing::CommandRun;
 
 CommandRun
 RunDemo(const std::vector<std::string> & args)
 {
-  std::ostringstream out;
-  std::ostringstream err;
-  CommandRun run;
-  run.Code = foldfree::RunDemoCommand(args, out, err);
-  run.Out = out.str();
-  run.Err = err.str();
-  return run;
+  return foldfree::testing::RunCommand(foldfree::RunDemoCommand, args);
 }
 } // namespace
 

@@ -68,6 +68,28 @@ public:
   Eigen::VectorXd
   JacobianDeterminants(const PointMatrixType & points) const;
 
+  /** The preimage x of y under the map, steps undone last to first. Each step y = x + delta Delta u(x) is the
+   * identity plus a perturbation with Lipschitz constant below 1 where the step-length bound holds, so its inverse
+   * is the fixed point of x <- y - delta Delta u(x); Newton's iteration with I + delta G reaches it quickly, and
+   * the fixed-point step is taken whenever Newton would not reduce the residual.
+   * @param[in]  y          the point to pull back
+   * @param[out] x          its preimage
+   * @param[in]  tolerance  each step is solved until |x + delta Delta u(x) - y| <= tolerance
+   * @return false if some step did not reach the tolerance within maximumIterations (x is then the best found)
+   */
+  bool
+  InverseTransformPoint(const VectorType & y,
+                        VectorType & x,
+                        double tolerance = 1e-10,
+                        unsigned int maximumIterations = 100) const;
+
+  /** Preimages of all rows of `points` (multi-threaded). Rows whose inversion did not reach the tolerance are
+   * counted in `failures` when given. */
+  PointMatrixType
+  InverseTransformPoints(const PointMatrixType & points,
+                         double tolerance = 1e-10,
+                         Eigen::Index * failures = nullptr) const;
+
 private:
   // Maps `count` <= BlockWidth points (rows first..first+count of `points`) through every step, a block at a
   // time so the RBF evaluation vectorises; writes images and, if `jacobians` is not null, Jacobians.

@@ -42,6 +42,16 @@ public:
   void
   Fit(const PointMatrixType & centres, const PointMatrixType & displacements, const RadialKernel & kernel);
 
+  /** Sets the coefficients directly (a stored map being read back): Delta u(x) = sum_j weights_j
+   * phi(|x - centres_j|) + affineMatrix x + translation. Throws InputError on a row-count mismatch or an
+   * invalid kernel. */
+  void
+  SetCoefficients(const RadialKernel & kernel,
+                  const PointMatrixType & centres,
+                  const PointMatrixType & weights,
+                  const MatrixType & affineMatrix,
+                  const VectorType & translation);
+
   /** Delta u(x) (Eq. 4.6). */
   VectorType
   Evaluate(const VectorType & x) const;

@@ -72,12 +72,31 @@ RBFInterpolant<VDimension>::Fit(const PointMatrixType & centres,
   }
   const Eigen::MatrixXd solution = lu.solve(rhs);
 
+  const MatrixType scaledAffine = solution.middleRows(m, n).transpose();
+  const MatrixType affine = scaledAffine / scale;
+  SetCoefficients(kernel, centres, solution.topRows(m), affine, solution.row(m + n).transpose() - affine * centroid);
+}
+
+template <unsigned int VDimension>
+void
+RBFInterpolant<VDimension>::SetCoefficients(const RadialKernel & kernel,
+                                            const PointMatrixType & centres,
+                                            const PointMatrixType & weights,
+                                            const MatrixType & affineMatrix,
+                                            const VectorType & translation)
+{
+  if (weights.rows() != centres.rows())
+  {
+    throw InputError("RBF interpolant: " + std::to_string(weights.rows()) + " weight vectors for " +
+                     std::to_string(centres.rows()) + " centres");
+  }
+  kernel.Validate();
   m_Kernel = kernel;
   m_Centres = centres;
-  m_Weights = solution.topRows(m);
-  const MatrixType scaledAffine = solution.middleRows(m, n).transpose();
-  m_AffineMatrix = scaledAffine / scale;
-  m_Translation = solution.row(m + n).transpose() - m_AffineMatrix * centroid;
+  m_Weights = weights;
+  m_AffineMatrix = affineMatrix;
+  m_Translation = translation;
+  const Eigen::Index m = centres.rows();
   for (unsigned int d = 0; d < VDimension; ++d)
   {
     m_CentreComponents[d].assign(m, 0.0);

@@ -9,4 +9,5 @@ foldfree_add_gtest_driver(Core
     ffOneShotDeformationGTest.cxx
     ffFoldoverFreeDeformationGTest.cxx
     ffLandmarkPairTableGTest.cxx
+    ffDigitalDiffeomorphismGTest.cxx
   LIBRARIES FoldFree::Core)

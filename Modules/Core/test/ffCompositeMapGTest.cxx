@@ -1,4 +1,5 @@
 #include "ffCompositeMap.h"
+#include "ffFoldoverFreeDeformation.h"
 
 #include "ffCoreTestCases.h"
 
@@ -101,4 +102,77 @@ TEST(CompositeMap, AppliesStepsInOrder)
   points << 3.0, -4.0, 0.0, 0.0;
   EXPECT_NEAR(map.JacobianDeterminants(points)(0), expectedJacobian.determinant(), 1e-10);
   EXPECT_LT((map.TransformPoints(points).row(0).transpose() - y2).norm(), 1e-10);
+}
+
+namespace
+{
+// Forward then inverse on a map the solver built (so every step satisfies the step-length bound at the
+// samples), at the samples and at off-grid points between them.
+template <unsigned int VDimension>
+void
+ExpectInverseUndoesTheMap()
+{
+  std::mt19937 random(23);
+  for (const auto & kernel : foldfree::testing::RandomCaseKernels())
+  {
+    const auto landmarks = foldfree::testing::RandomLandmarkCase<VDimension>(random, 30);
+    const auto samples = foldfree::testing::RegularGrid<VDimension>(-10.0, 90.0, VDimension == 3 ? 9 : 21);
+    foldfree::FoldoverFreeDeformationOptions options;
+    options.Kernel = kernel;
+    const auto result = foldfree::DeformFoldoverFree<VDimension>(samples, landmarks.Source, landmarks.Target, options);
+    ASSERT_TRUE(result.Converged) << kernel.Describe();
+    ASSERT_GT(result.Map.GetNumberOfSteps(), 1u);
+
+    Eigen::Index failures = -1;
+    const PointMatrix<VDimension> back = result.Map.InverseTransformPoints(result.Positions, 1e-10, &failures);
+    EXPECT_EQ(failures, 0) << kernel.Describe();
+    EXPECT_LT((back - samples).cwiseAbs().maxCoeff(), 1e-8) << kernel.Describe();
+
+    const PointMatrix<VDimension> landmarksBack = result.Map.InverseTransformPoints(landmarks.Target);
+    EXPECT_LT((landmarksBack - landmarks.Source).cwiseAbs().maxCoeff(), 1e-3 + 1e-8) << kernel.Describe();
+
+    std::uniform_real_distribution<double> position(0.0, 80.0);
+    for (int trial = 0; trial < 50; ++trial)
+    {
+      VectorType<VDimension> x;
+      for (unsigned int d = 0; d < VDimension; ++d)
+      {
+        x(d) = position(random);
+      }
+      VectorType<VDimension> preimage;
+      EXPECT_TRUE(result.Map.InverseTransformPoint(result.Map.TransformPoint(x), preimage));
+      EXPECT_LT((preimage - x).norm(), 1e-8) << kernel.Describe() << " at " << x.transpose();
+    }
+  }
+}
+} // namespace
+
+TEST(CompositeMap, InverseUndoesTheMap)
+{
+  ExpectInverseUndoesTheMap<2>();
+  ExpectInverseUndoesTheMap<3>();
+}
+
+TEST(CompositeMap, SetCoefficientsReproducesAFittedInterpolant)
+{
+  std::mt19937 random(24);
+  for (const auto & kernel : foldfree::testing::RandomCaseKernels())
+  {
+    const auto landmarks = foldfree::testing::RandomLandmarkCase<3>(random, 12);
+    foldfree::RBFInterpolant<3> fitted;
+    fitted.Fit(landmarks.Source, landmarks.Target - landmarks.Source, kernel);
+    foldfree::RBFInterpolant<3> copy;
+    copy.SetCoefficients(
+      fitted.GetKernel(), fitted.GetCentres(), fitted.GetWeights(), fitted.GetAffineMatrix(), fitted.GetTranslation());
+    for (Eigen::Index k = 0; k < landmarks.Source.rows(); ++k)
+    {
+      const VectorType<3> x = landmarks.Source.row(k).transpose() + VectorType<3>::Constant(0.37);
+      EXPECT_EQ(copy.Evaluate(x), fitted.Evaluate(x)) << kernel.Describe();
+    }
+  }
+  foldfree::RBFInterpolant<3> bad;
+  EXPECT_THROW(
+    bad.SetCoefficients(
+      {}, PointMatrix<3>::Zero(4, 3), PointMatrix<3>::Zero(3, 3), SquareMatrixType<3>::Zero(), VectorType<3>::Zero()),
+    foldfree::InputError);
 }

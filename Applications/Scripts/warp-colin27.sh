@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The main job: warp the Colin27 brain (Debian mricron-data) onto the bundled Slicer landmarks, in which two
+# landmarks 20 mm apart swap places (ITK's thin-plate spline folds ~6,000 voxels there; FoldFree folds none).
+# Usage: warp-colin27.sh [BUILD_DIR [OUTPUT_DIR]]   (defaults: build, BUILD_DIR/colin27-warp)
+set -euo pipefail
+checkout="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+build="${1:-build}"
+output="${2:-${build}/colin27-warp}"
+foldfree="${build}/bin/foldfree"
+if [[ ! -x "${foldfree}" ]]; then
+  echo "warp-colin27.sh: ${foldfree} not found; build first (see README.md)" >&2
+  exit 1
+fi
+colin27="$(dpkg -L mricron-data 2>/dev/null | grep '/ch2.nii.gz$' || true)"
+if [[ -z "${colin27}" ]]; then
+  echo "warp-colin27.sh: ch2.nii.gz not found; install the Debian package mricron-data" >&2
+  exit 1
+fi
+mkdir -p "${output}"
+# --force: this folder belongs to the script; re-running replaces its own earlier results.
+"${foldfree}" warp \
+  --moving "${colin27}" \
+  --fixed-landmarks "${checkout}/Data/Landmarks/colin27-fixed.fcsv" \
+  --moving-landmarks "${checkout}/Data/Landmarks/colin27-moving.fcsv" \
+  --output "${output}/colin27-warped.nii.gz" \
+  --displacement-field "${output}/displacement-field.nii.gz" \
+  --jacobian "${output}/jacobian-determinant.nii.gz" \
+  --transform "${output}/transform.json" \
+  --report "${output}/report.json" \
+  --force
+echo "outputs in ${output}/"

@@ -1,0 +1,92 @@
+#pragma once
+
+// What the image subcommands share that needs no ITK header: image information, progress on a terminal, text
+// outputs, path checks. ITK templates for reading and writing are in ffImageIO.h.
+#include "ffLandmarkFileIO.h"
+
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace foldfree
+{
+
+/** What an image file holds, read from its header only. */
+struct ImageInformation
+{
+  std::string Path;
+  unsigned int Dimension{ 0 };
+  /** ITK's IOComponentEnum, as an integer so that this header needs no ITK. */
+  int ComponentType{ 0 };
+  std::string ComponentTypeName;
+  unsigned int Components{ 1 };
+  /** The grid (3-D; a 2-D image has z origin 0, z spacing 1 and an identity third row/column). */
+  ImageGeometry Geometry;
+};
+
+/** Reads the header of `path`. Throws InputError naming `option` and `path` if the file is missing, has no ITK
+ * image IO that can read it, or is not a 2-D or 3-D scalar image. */
+ImageInformation
+ReadImageInformation(const std::string & path, const std::string & option);
+
+/** Runs a subcommand's work: its InputError, itk::ExceptionObject or other exception becomes one line
+ * "foldfree <command>: message" on `err` and ExitFailure. */
+int
+RunReportingErrors(const std::string & command, std::ostream & err, const std::function<int()> & work);
+
+/** Throws InputError if an output path is one of the inputs, or two outputs are the same file. */
+void
+CheckDistinctPaths(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
+
+/** Writes `text` to `path` (a staged temporary file); `finalPath` names the file in errors. */
+void
+WriteText(const std::string & path, const std::string & text, const std::string & finalPath);
+
+/** True if `stream` is std::cerr or std::cout attached to a terminal. */
+bool
+IsTerminal(const std::ostream & stream);
+
+/** \class ProgressBar
+ * \brief `label [#####.....]  45%` redrawn in place on a terminal; silent elsewhere (logs get the per-iteration
+ * lines instead). */
+class ProgressBar
+{
+public:
+  ProgressBar(std::ostream & stream, std::string label);
+  ~ProgressBar();
+  ProgressBar(const ProgressBar &) = delete;
+  ProgressBar &
+  operator=(const ProgressBar &) = delete;
+
+  /** Redraws the bar at `fraction` in [0, 1] (only when the shown percentage changes). */
+  void
+  Update(double fraction);
+
+  /** Draws the bar again at its last fraction (after a line of text was printed). */
+  void
+  Redraw();
+
+  /** Clears the bar so that a line of text can be printed above it; the next Update redraws it. */
+  void
+  Clear();
+
+  bool
+  Enabled() const
+  {
+    return m_Enabled;
+  }
+
+private:
+  std::ostream & m_Stream;
+  std::string m_Label;
+  bool m_Enabled{ false };
+  int m_Shown{ -1 };
+  bool m_Drawn{ false };
+};
+
+/** Prints one line to `stream`, above the active progress bar if there is one. */
+void
+ProgressLine(std::ostream & stream, const std::string & line, ProgressBar * bar = nullptr);
+
+} // namespace foldfree

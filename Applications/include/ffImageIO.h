@@ -1,0 +1,172 @@
+#pragma once
+
+// ITK image reading and writing for the subcommands: errors become InputError naming the option and the file;
+// outputs go to staged paths (ffCommand.h StagedOutputs).
+#include "ffCompositeMap.h"
+#include "ffImageCommandSupport.h"
+#include "ffInputError.h"
+
+#include "itkCommand.h"
+#include "itkImage.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkVector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace foldfree
+{
+
+/** An ITK exception's description without the "ITK ERROR: Class(0x...): " prefix of itkExceptionMacro. */
+inline std::string
+ITKErrorMessage(const itk::ExceptionObject & error)
+{
+  const std::string description = error.GetDescription();
+  const auto prefix = description.find("ITK ERROR: ");
+  const auto end = description.find("): ", prefix == std::string::npos ? 0 : prefix);
+  return prefix != std::string::npos && end != std::string::npos ? description.substr(end + 3) : description;
+}
+
+template <typename TImage>
+typename TImage::Pointer
+ReadImage(const std::string & path, const std::string & option)
+{
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(path);
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    throw InputError(option + " '" + path + "': cannot read the image: " + error.GetDescription());
+  }
+  return reader->GetOutput();
+}
+
+template <typename TImage>
+void
+WriteImage(const TImage * image, const std::string & stagedPath, const std::string & finalPath)
+{
+  auto writer = itk::ImageFileWriter<TImage>::New();
+  writer->SetInput(image);
+  writer->SetFileName(stagedPath);
+  writer->SetUseCompression(true);
+  try
+  {
+    writer->Update();
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    throw InputError("'" + finalPath + "': cannot write the image: " + error.GetDescription());
+  }
+}
+
+/** Writes `image` with pixel type TPixel: rounded and clamped to TPixel's range for integer types. */
+template <typename TPixel, unsigned int VDimension>
+void
+WriteImageAs(const itk::Image<float, VDimension> * image, const std::string & stagedPath, const std::string & finalPath)
+{
+  using TargetType = itk::Image<TPixel, VDimension>;
+  auto target = TargetType::New();
+  target->CopyInformation(image);
+  target->SetRegions(image->GetLargestPossibleRegion());
+  target->Allocate();
+  itk::ImageRegionConstIterator<itk::Image<float, VDimension>> from(image, image->GetLargestPossibleRegion());
+  itk::ImageRegionIterator<TargetType> to(target, target->GetLargestPossibleRegion());
+  for (; !from.IsAtEnd(); ++from, ++to)
+  {
+    if constexpr (std::numeric_limits<TPixel>::is_integer)
+    {
+      const double low = double(std::numeric_limits<TPixel>::lowest());
+      const double high = double(std::numeric_limits<TPixel>::max());
+      to.Set(static_cast<TPixel>(std::clamp(std::round(double(from.Get())), low, high)));
+    }
+    else
+    {
+      to.Set(static_cast<TPixel>(from.Get()));
+    }
+  }
+  WriteImage(target.GetPointer(), stagedPath, finalPath);
+}
+
+/** Writes a float image with the component type the input file had, so a uint8 volume stays uint8. */
+template <unsigned int VDimension>
+void
+WriteImage(const itk::Image<float, VDimension> * image,
+           const std::string & stagedPath,
+           const ImageInformation & like,
+           const std::string & finalPath)
+{
+  switch (static_cast<itk::IOComponentEnum>(like.ComponentType))
+  {
+    case itk::IOComponentEnum::UCHAR:
+      return WriteImageAs<unsigned char>(image, stagedPath, finalPath);
+    case itk::IOComponentEnum::CHAR:
+      return WriteImageAs<signed char>(image, stagedPath, finalPath);
+    case itk::IOComponentEnum::USHORT:
+      return WriteImageAs<unsigned short>(image, stagedPath, finalPath);
+    case itk::IOComponentEnum::SHORT:
+      return WriteImageAs<short>(image, stagedPath, finalPath);
+    case itk::IOComponentEnum::UINT:
+      return WriteImageAs<unsigned int>(image, stagedPath, finalPath);
+    case itk::IOComponentEnum::INT:
+      return WriteImageAs<int>(image, stagedPath, finalPath);
+    case itk::IOComponentEnum::DOUBLE:
+      return WriteImageAs<double>(image, stagedPath, finalPath);
+    default:
+      return WriteImage(image, stagedPath, finalPath);
+  }
+}
+
+/** Redraws `bar` on every ProgressEvent of `process`. */
+inline void
+ObserveProgress(ProgressBar & bar, itk::ProcessObject * process)
+{
+  process->AddObserver(itk::ProgressEvent(),
+                       [&bar, process](const itk::EventObject &) { bar.Update(process->GetProgress()); });
+}
+
+/** v(y) = T^-1(y) - y at every voxel centre of `grid` (the moving image), LPS mm: the inverse map as a
+ * displacement field in ITK's convention. Rows whose inversion did not reach `tolerance` are counted in `failures`. */
+template <unsigned int VDimension, typename TGridImage>
+typename itk::Image<itk::Vector<float, VDimension>, VDimension>::Pointer
+InverseDisplacementField(const CompositeMap<VDimension> & map,
+                         const TGridImage * grid,
+                         double tolerance,
+                         Eigen::Index & failures)
+{
+  using FieldType = itk::Image<itk::Vector<float, VDimension>, VDimension>;
+  const auto region = grid->GetLargestPossibleRegion();
+  PointMatrix<VDimension> points(static_cast<Eigen::Index>(region.GetNumberOfPixels()), VDimension);
+  typename TGridImage::PointType point;
+  for (Eigen::Index offset = 0; offset < points.rows(); ++offset)
+  {
+    grid->TransformIndexToPhysicalPoint(grid->ComputeIndex(offset), point);
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      points(offset, d) = point[d];
+    }
+  }
+  const PointMatrix<VDimension> preimages = map.InverseTransformPoints(points, tolerance, &failures);
+  auto field = FieldType::New();
+  field->CopyInformation(grid);
+  field->SetRegions(region);
+  field->Allocate();
+  typename FieldType::PixelType value;
+  for (Eigen::Index offset = 0; offset < points.rows(); ++offset)
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      value[d] = static_cast<float>(preimages(offset, d) - points(offset, d));
+    }
+    field->SetPixel(field->ComputeIndex(offset), value);
+  }
+  return field;
+}
+
+} // namespace foldfree

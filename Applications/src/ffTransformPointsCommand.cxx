@@ -1,0 +1,293 @@
+// foldfree transform-points: maps landmark/point files through a map saved by `foldfree warp --transform`.
+#include "ffTransformPointsCommand.h"
+#include "ffCommand.h"
+#include "ffCompositeMapJSON.h"
+#include "ffImageCommandSupport.h"
+#include "ffInputError.h"
+#include "ffLandmarkFileIO.h"
+
+#include "ffCommandLine.h"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <optional>
+#include <sstream>
+
+namespace foldfree
+{
+namespace
+{
+struct TransformPointsSettings
+{
+  std::string Transform;
+  std::string Points;
+  std::string Output;
+  std::string Reference;
+  std::string CoordinateSystemName; // "" = the output format's default
+  bool Inverse{ false };
+  double Tolerance{ 1e-10 };
+  bool Force{ false };
+  bool Quiet{ false };
+};
+
+enum class PointFormat
+{
+  Slicer, // .fcsv, .mrk.json: RAS or LPS, stated in the file
+  LPSOnly // .csv, .txt, .pts
+};
+
+std::string
+LowerCase(std::string text)
+{
+  std::transform(
+    text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+bool
+EndsWith(const std::string & text, const std::string & suffix)
+{
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/** The output's format family from its extension (as ReadLandmarkSet/WriteLandmarkSet decide it), checked before any
+ * work so that an unsupported extension fails at once. */
+PointFormat
+OutputFormat(const std::string & path)
+{
+  const std::string name = LowerCase(std::filesystem::path(path).filename().string());
+  if (EndsWith(name, ".mrk.json") || EndsWith(name, ".fcsv"))
+  {
+    return PointFormat::Slicer;
+  }
+  if (EndsWith(name, ".csv") || EndsWith(name, ".txt") || EndsWith(name, ".pts"))
+  {
+    return PointFormat::LPSOnly;
+  }
+  throw InputError("--output '" + path +
+                   "': unknown point file extension; use .fcsv or .mrk.json (3D Slicer), .csv or .txt (header x,y,z), "
+                   "or .pts (elastix)");
+}
+
+template <unsigned int VDimension>
+PointMatrix<VDimension>
+ToMapPoints(const Eigen::MatrixXd & points, const std::string & path)
+{
+  PointMatrix<VDimension> result(points.rows(), VDimension);
+  for (Eigen::Index k = 0; k < points.rows(); ++k)
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      result(k, d) = points(k, d);
+    }
+    // A 2-D map acts on the plane z = 0 of the point files' 3-D space.
+    for (Eigen::Index d = VDimension; d < points.cols(); ++d)
+    {
+      if (std::abs(points(k, d)) > 1e-6)
+      {
+        std::ostringstream message;
+        message << "--points '" << path << "': point " << k + 1 << " has z = " << points(k, d)
+                << ", but the transform is " << VDimension << "-D (its points must lie in the plane z = 0)";
+        throw InputError(message.str());
+      }
+    }
+  }
+  return result;
+}
+
+struct MappedPoints
+{
+  Eigen::MatrixXd Points; // #P by 3, LPS
+  double MaximumDisplacement{ 0.0 };
+  std::size_t Steps{ 0 };
+};
+
+template <unsigned int VDimension>
+MappedPoints
+MapPoints(const TransformPointsSettings & settings, const LandmarkSet & input)
+{
+  CompositeMap<VDimension> map;
+  try
+  {
+    map = ReadCompositeMap<VDimension>(settings.Transform);
+  }
+  catch (const InputError & error)
+  {
+    throw InputError(std::string("--transform ") + error.what());
+  }
+  const PointMatrix<VDimension> points = ToMapPoints<VDimension>(input.Points, settings.Points);
+  PointMatrix<VDimension> images;
+  if (settings.Inverse)
+  {
+    Eigen::Index failures = 0;
+    images = map.InverseTransformPoints(points, settings.Tolerance, &failures);
+    // A NaN residual compares as "within tolerance" in CompositeMap's block Newton pass, so count non-finite
+    // preimages here too (each is a point whose inversion did not converge).
+    Eigen::Index nonFinite = 0;
+    for (Eigen::Index k = 0; k < images.rows(); ++k)
+    {
+      nonFinite += images.row(k).allFinite() ? 0 : 1;
+    }
+    failures = std::max(failures, nonFinite);
+    if (failures > 0)
+    {
+      std::ostringstream message;
+      message << "--inverse: " << failures << " of " << points.rows() << " points of '" << settings.Points
+              << "' did not converge to the tolerance " << settings.Tolerance << " mm through '" << settings.Transform
+              << "' (points far outside the region the map was computed on may have no preimage there; a larger "
+                 "--tolerance may help)";
+      throw InputError(message.str());
+    }
+  }
+  else
+  {
+    images = map.TransformPoints(points);
+    for (Eigen::Index k = 0; k < images.rows(); ++k)
+    {
+      if (!images.row(k).allFinite())
+      {
+        throw InputError("--transform '" + settings.Transform + "': maps point " + std::to_string(k + 1) + " of '" +
+                         settings.Points + "' to a non-finite position");
+      }
+    }
+  }
+  MappedPoints result;
+  result.Steps = map.GetNumberOfSteps();
+  result.Points = Eigen::MatrixXd::Zero(points.rows(), 3);
+  for (Eigen::Index k = 0; k < points.rows(); ++k)
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      result.Points(k, d) = images(k, d);
+    }
+    result.MaximumDisplacement = std::max(result.MaximumDisplacement, (images.row(k) - points.row(k)).norm());
+  }
+  return result;
+}
+} // namespace
+
+int
+RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  TransformPointsSettings settings;
+  CLI::App app{
+    "Map points through a transform saved by `foldfree warp --transform T.json` (Documentation/TransformFile.md),\n"
+    "or through its inverse.\n"
+    "Direction: T follows ITK's convention, it maps fixed-space (output-grid) points to moving-space points, so a\n"
+    "fixed landmark goes to its moving landmark. --inverse maps moving-space points back to fixed space (the steps\n"
+    "are undone last to first, each by Newton's method to --tolerance).\n"
+    "Coordinates are ITK physical space (LPS, mm) inside; Slicer .fcsv/.mrk.json files are read as RAS unless their\n"
+    "header says LPS. Labels are kept, in the same order.",
+    "foldfree transform-points"
+  };
+  app.add_option("-t,--transform", settings.Transform, "Transform file written by foldfree warp --transform (JSON)")
+    ->required();
+  app
+    .add_option("-p,--points",
+                settings.Points,
+                "Points to map: Slicer .fcsv or .mrk.json, CSV/TXT with header x,y,z[,label] (LPS mm), or elastix .pts "
+                "(point, or index with --reference); for a 2-D transform every point must have z = 0")
+    ->required();
+  app
+    .add_option("-o,--output",
+                settings.Output,
+                "Mapped points, in the format of the extension (.fcsv, .mrk.json, .csv, .txt, .pts; .pts gets "
+                "physical `point` coordinates)")
+    ->required();
+  app.add_flag("--inverse", settings.Inverse, "Apply T^-1: map moving-space points back to fixed space");
+  app.add_option("--reference",
+                 settings.Reference,
+                 "Image whose grid (origin, spacing, direction) the voxel indices of a .pts `index` file refer to");
+  app
+    .add_option("--coordinate-system",
+                settings.CoordinateSystemName,
+                "What a .fcsv/.mrk.json output holds: ras (default, what 3D Slicer expects) or lps; .csv, .txt and "
+                ".pts outputs always hold LPS")
+    ->check(CLI::IsMember({ "lps", "ras" }, CLI::ignore_case));
+  app
+    .add_option("--tolerance",
+                settings.Tolerance,
+                "With --inverse: undo each step until the point maps to within this distance (mm) of its target")
+    ->capture_default_str()
+    ->check(CLI::PositiveNumber);
+  app.add_flag("-f,--force", settings.Force, "Overwrite an existing output file");
+  app.add_flag("-q,--quiet", settings.Quiet, "Do not print the summary line");
+
+  if (const auto done = ParseCommandLine(app, args, out, err))
+  {
+    return *done;
+  }
+
+  return RunReportingErrors(
+    "transform-points",
+    err,
+    [&]() -> int
+    {
+      const PointFormat format = OutputFormat(settings.Output);
+      const std::string systemName = LowerCase(settings.CoordinateSystemName);
+      if (format == PointFormat::LPSOnly && systemName == "ras")
+      {
+        err << "foldfree transform-points: --coordinate-system ras: the output '" << settings.Output
+            << "' is a .csv/.txt/.pts file, which holds LPS points only; write .fcsv or .mrk.json for RAS\n";
+        return ExitUsage;
+      }
+      const CoordinateSystem system =
+        format == PointFormat::Slicer && systemName != "lps" ? CoordinateSystem::RAS : CoordinateSystem::LPS;
+      CheckOutputPath(settings.Output, settings.Force, "--output");
+      CheckDistinctPaths({ settings.Transform, settings.Points, settings.Reference }, { settings.Output });
+      if (!std::filesystem::is_regular_file(settings.Transform))
+      {
+        throw InputError("--transform '" + settings.Transform + "': no such file");
+      }
+
+      CompositeMapFileInfo info;
+      try
+      {
+        info = ReadCompositeMapInfo(settings.Transform);
+      }
+      catch (const InputError & error)
+      {
+        throw InputError(std::string("--transform ") + error.what());
+      }
+      ImageGeometry geometry;
+      if (!settings.Reference.empty())
+      {
+        geometry = ReadImageInformation(settings.Reference, "--reference").Geometry;
+      }
+      LandmarkSet input;
+      try
+      {
+        input = ReadLandmarkSet(settings.Points, settings.Reference.empty() ? nullptr : &geometry);
+      }
+      catch (const InputError & error)
+      {
+        throw InputError(std::string("--points ") + error.what());
+      }
+
+      const MappedPoints mapped = info.Dimension == 2 ? MapPoints<2>(settings, input) : MapPoints<3>(settings, input);
+      LandmarkSet output;
+      output.Points = mapped.Points;
+      output.Labels = input.Labels;
+      // One output: WriteLandmarkSet validates everything first and writes through a temporary file it renames into
+      // place, so a failure leaves no file (and its messages name the real path, not a staged one).
+      WriteLandmarkSet(settings.Output, output, system);
+
+      if (!settings.Quiet)
+      {
+        out << "foldfree transform-points: " << input.Points.rows() << (input.Points.rows() == 1 ? " point" : " points")
+            << " mapped " << (settings.Inverse ? "through the inverse (moving -> fixed)" : "forward (fixed -> moving)")
+            << " by the " << info.Dimension << "-D map '" << settings.Transform << "' (" << mapped.Steps
+            << (mapped.Steps == 1 ? " step" : " steps") << "); max displacement " << std::setprecision(4)
+            << mapped.MaximumDisplacement << " mm; wrote '" << settings.Output << "' ("
+            << (system == CoordinateSystem::RAS ? "RAS" : "LPS") << ")\n";
+      }
+      return ExitSuccess;
+    });
+}
+
+} // namespace foldfree

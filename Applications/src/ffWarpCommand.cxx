@@ -1,0 +1,489 @@
+// foldfree warp: landmark-based foldover-free warping of a volume (or 2-D image) with ITK IO.
+#include "ffWarpCommand.h"
+#include "ffCommand.h"
+#include "ffCompositeMapJSON.h"
+#include "ffImageCommandSupport.h"
+#include "ffImageIO.h"
+#include "ffInputError.h"
+#include "ffLandmarkFileIO.h"
+#include "ffVersion.h"
+
+#include "itkBSplineInterpolateImageFunction.h"
+#include "itkFoldoverFreeLandmarkWarpImageFilter.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkNearestNeighborInterpolateImageFunction.h"
+
+#include "ffCommandLine.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <iomanip>
+#include <memory>
+#include <optional>
+
+namespace foldfree
+{
+namespace
+{
+struct WarpSettings
+{
+  std::string Moving;
+  std::string Reference;
+  std::string Landmarks;
+  std::string FixedLandmarks;
+  std::string MovingLandmarks;
+  std::string Output;
+  std::string DisplacementField;
+  std::string InverseDisplacementField;
+  std::string Jacobian;
+  std::string Transform;
+  std::string Report;
+  std::string Kernel{ "biharmonic" };
+  std::string Interpolation{ "linear" };
+  std::optional<double> Tolerance;
+  double SafetyFactor{ 0.9 };
+  unsigned int MaximumIterations{ 200 };
+  bool NoReroute{ false };
+  bool NoDigitalDiffeomorphism{ false };
+  double DefaultValue{ 0.0 };
+  unsigned int Threads{ 0 };
+  bool Force{ false };
+  bool Quiet{ false };
+};
+
+using Clock = std::chrono::steady_clock;
+
+double
+SecondsSince(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+template <unsigned int VDimension>
+std::vector<itk::Point<double, VDimension>>
+ToITKPoints(const Eigen::MatrixXd & points, const std::string & what)
+{
+  std::vector<itk::Point<double, VDimension>> result(static_cast<std::size_t>(points.rows()));
+  for (Eigen::Index k = 0; k < points.rows(); ++k)
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      result[std::size_t(k)][d] = points(k, d);
+    }
+    // A 2-D image lives in the z = 0 plane of the landmark files' 3-D space.
+    for (Eigen::Index d = VDimension; d < points.cols(); ++d)
+    {
+      if (std::abs(points(k, d)) > 1e-6)
+      {
+        throw InputError(what + ": landmark " + std::to_string(k + 1) + " has coordinate " + std::to_string(d) + " = " +
+                         std::to_string(points(k, d)) + ", but the image is " + std::to_string(VDimension) +
+                         "-D (its landmarks must lie in the plane z = 0)");
+      }
+    }
+  }
+  return result;
+}
+
+std::string
+DigitalDiffeomorphismSummary(bool enforced, const DigitalDiffeomorphismStepStatistics & statistics)
+{
+  if (!enforced)
+  {
+    return "digital-diffeomorphism check: off\n";
+  }
+  std::ostringstream text;
+  text << "digital-diffeomorphism check: " << statistics.Halvings << " step halvings";
+  if (statistics.UnconstrainedSteps > 0)
+  {
+    text << "; " << statistics.UnconstrainedSteps
+         << " step(s) could not be kept digitally unfolded: " << statistics.FoldedVoxels
+         << " voxels fail the strict finite-difference test (the piecewise-linear map through the voxels; det J > 0 "
+            "at every voxel centre holds)";
+  }
+  else
+  {
+    text << "; the field passes the strict finite-difference test (0 voxels)";
+  }
+  return text.str() + "\n";
+}
+
+template <unsigned int VDimension>
+int
+RunWarp(const WarpSettings & settings,
+        const LandmarkPairs & landmarks,
+        const FoldoverFreeDeformationOptions & baseOptions,
+        const ImageInformation & movingInformation,
+        std::ostream & out,
+        std::ostream & err)
+{
+  using ImageType = itk::Image<float, VDimension>;
+  using FilterType = itk::FoldoverFreeLandmarkWarpImageFilter<ImageType, ImageType, float>;
+  const auto start = Clock::now();
+  StagedOutputs staged;
+
+  const typename ImageType::Pointer moving = ReadImage<ImageType>(settings.Moving, "--moving");
+  typename ImageType::Pointer reference;
+  if (!settings.Reference.empty())
+  {
+    reference = ReadImage<ImageType>(settings.Reference, "--reference");
+  }
+  const std::string fixedSource = settings.Landmarks.empty() ? settings.FixedLandmarks : settings.Landmarks;
+  const std::string movingSource = settings.Landmarks.empty() ? settings.MovingLandmarks : settings.Landmarks;
+  const auto fixed = ToITKPoints<VDimension>(landmarks.Fixed, fixedSource);
+  const auto target = ToITKPoints<VDimension>(landmarks.Moving, movingSource);
+  const double readSeconds = SecondsSince(start);
+
+  auto filter = FilterType::New();
+  filter->SetMovingImage(moving);
+  if (reference)
+  {
+    filter->SetReferenceImage(reference);
+    filter->UseReferenceImageOn();
+  }
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(target);
+  filter->SetDefaultPixelValue(static_cast<float>(settings.DefaultValue));
+  if (settings.Interpolation == "nearest")
+  {
+    filter->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<ImageType, double>::New());
+  }
+  else if (settings.Interpolation == "bspline")
+  {
+    filter->SetInterpolator(itk::BSplineInterpolateImageFunction<ImageType, double, double>::New());
+  }
+  FoldoverFreeDeformationOptions options = baseOptions;
+  if (settings.Tolerance)
+  {
+    options.Tolerance = *settings.Tolerance;
+  }
+  std::unique_ptr<ProgressBar> progress;
+  if (!settings.Quiet)
+  {
+    progress = std::make_unique<ProgressBar>(err, "foldfree warp");
+    ObserveProgress(*progress, filter);
+  }
+  if (!settings.Quiet)
+  {
+    options.Observer = [&err, &progress](const IterationRecord & record)
+    {
+      std::ostringstream line;
+      line << "  iteration " << std::setw(3) << record.Iteration << ": delta " << std::fixed << std::setprecision(4)
+           << record.StepLength << ", landmark residual " << std::scientific << std::setprecision(3) << record.Residual
+           << " mm, min det(step) " << std::fixed << std::setprecision(4) << record.MinimumStepDeterminant
+           << (record.ReroutedPairs ? ", rerouted pairs " : "");
+      if (record.ReroutedPairs)
+      {
+        line << record.ReroutedPairs;
+      }
+      line << ", " << std::setprecision(2) << record.Seconds << " s";
+      ProgressLine(err, line.str(), progress.get());
+    };
+  }
+  filter->SetOptions(options);
+  filter->SetEnforceDigitalDiffeomorphism(!settings.NoDigitalDiffeomorphism);
+  try
+  {
+    filter->Update();
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    throw InputError(ITKErrorMessage(error));
+  }
+  progress.reset();
+
+  const auto * transform = filter->GetTransform();
+  const double tolerance = options.Tolerance > 0.0 ? options.Tolerance
+                                                   : 1e-3 * *std::min_element(filter->GetOutput()->GetSpacing().Begin(),
+                                                                              filter->GetOutput()->GetSpacing().End());
+  // Residuals from the map itself at the landmarks: sampling the field would be off where it bends (DESIGN.md).
+  nlohmann::json residuals = nlohmann::json::array();
+  double largestResidual = 0.0;
+  for (std::size_t k = 0; k < fixed.size(); ++k)
+  {
+    const double residual = transform->TransformPoint(fixed[k]).EuclideanDistanceTo(target[k]);
+    largestResidual = std::max(largestResidual, residual);
+    residuals.push_back({ { "landmark", k + 1 },
+                          { "label", k < landmarks.Labels.size() ? landmarks.Labels[k] : std::string() },
+                          { "residual_mm", residual } });
+  }
+
+  const auto writeStart = Clock::now();
+  WriteImage(filter->GetOutput(), staged.Stage(settings.Output), movingInformation, settings.Output);
+  if (!settings.DisplacementField.empty())
+  {
+    WriteImage(filter->GetDisplacementField(), staged.Stage(settings.DisplacementField), settings.DisplacementField);
+  }
+  if (!settings.Jacobian.empty())
+  {
+    WriteImage(filter->GetJacobianDeterminantImage(), staged.Stage(settings.Jacobian), settings.Jacobian);
+  }
+  double inverseSeconds = 0.0;
+  Eigen::Index inverseFailures = 0;
+  if (!settings.InverseDisplacementField.empty())
+  {
+    const auto inverseStart = Clock::now();
+    const auto inverseField =
+      InverseDisplacementField<VDimension>(transform->GetCompositeMap(), moving.GetPointer(), 1e-10, inverseFailures);
+    inverseSeconds = SecondsSince(inverseStart);
+    WriteImage(
+      inverseField.GetPointer(), staged.Stage(settings.InverseDisplacementField), settings.InverseDisplacementField);
+  }
+  nlohmann::json metadata = { { "kernel", options.Kernel.Describe() }, { "fixed_landmarks", fixedSource },
+                              { "moving_landmarks", movingSource },    { "landmark_pairs", fixed.size() },
+                              { "moving_image", settings.Moving },     { "residual_mm", largestResidual } };
+  if (!settings.Transform.empty())
+  {
+    WriteCompositeMap<VDimension>(
+      staged.Stage(settings.Transform), transform->GetCompositeMap(), VersionString(), metadata.dump());
+  }
+  const double writeSeconds = SecondsSince(writeStart);
+
+  const auto & output = *filter->GetOutput();
+  const std::size_t voxels = output.GetLargestPossibleRegion().GetNumberOfPixels();
+  nlohmann::json report;
+  report["command"] = "warp";
+  report["version"] = VersionString();
+  report["moving"] = settings.Moving;
+  report["reference"] = settings.Reference.empty() ? settings.Moving : settings.Reference;
+  report["fixed_landmarks"] = fixedSource;
+  report["moving_landmarks"] = movingSource;
+  report["dimension"] = VDimension;
+  report["voxels"] = voxels;
+  report["landmark_pairs"] = fixed.size();
+  report["kernel"] = options.Kernel.Describe();
+  report["interpolation"] = settings.Interpolation;
+  report["safety_factor"] = options.SafetyFactor;
+  report["tolerance_mm"] = tolerance;
+  report["converged"] = filter->GetConverged();
+  report["stop_reason"] = filter->GetStopReason();
+  report["iterations"] = nlohmann::json::array();
+  for (const IterationRecord & record : filter->GetIterations())
+  {
+    report["iterations"].push_back({ { "iteration", record.Iteration },
+                                     { "delta", record.StepLength },
+                                     { "delta_bound", record.StepLengthBound },
+                                     { "residual_mm", record.Residual },
+                                     { "min_step_det", record.MinimumStepDeterminant },
+                                     { "rerouted_pairs", record.ReroutedPairs },
+                                     { "seconds", record.Seconds } });
+  }
+  report["landmark_residuals"] = residuals;
+  report["max_landmark_residual_mm"] = largestResidual;
+  report["min_det_j"] = filter->GetMinimumJacobianDeterminant();
+  report["max_det_j"] = filter->GetMaximumJacobianDeterminant();
+  report["folded_voxels"] = filter->GetFoldedVoxels();
+  const auto & digital = filter->GetDigitalDiffeomorphismStatistics();
+  report["digital_diffeomorphism"] = { { "enforced", !settings.NoDigitalDiffeomorphism },
+                                       { "halvings", digital.Halvings },
+                                       { "unconstrained_steps", digital.UnconstrainedSteps },
+                                       { "folded_voxels", digital.FoldedVoxels } };
+  if (!settings.InverseDisplacementField.empty())
+  {
+    report["inverse_failures"] = inverseFailures;
+  }
+  report["outputs"] = { { "image", settings.Output },
+                        { "displacement_field", settings.DisplacementField },
+                        { "inverse_displacement_field", settings.InverseDisplacementField },
+                        { "jacobian", settings.Jacobian },
+                        { "transform", settings.Transform } };
+  report["seconds"] = { { "read", readSeconds },
+                        { "solve", filter->GetSolveSeconds() },
+                        { "resample", filter->GetResampleSeconds() },
+                        { "inverse", inverseSeconds },
+                        { "write", writeSeconds },
+                        { "total", SecondsSince(start) } };
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+
+  out << "foldfree warp: " << fixed.size() << " landmark pairs, " << voxels << " voxels, kernel "
+      << options.Kernel.Describe() << "\n"
+      << (filter->GetConverged() ? "converged" : "NOT converged") << " after " << filter->GetIterations().size()
+      << " iterations (" << filter->GetStopReason() << "); max landmark residual " << std::setprecision(3)
+      << largestResidual << " mm (tolerance " << tolerance << " mm)\n"
+      << "det J: min " << filter->GetMinimumJacobianDeterminant() << ", max " << filter->GetMaximumJacobianDeterminant()
+      << ", folded voxels " << filter->GetFoldedVoxels() << "\n"
+      << DigitalDiffeomorphismSummary(!settings.NoDigitalDiffeomorphism, filter->GetDigitalDiffeomorphismStatistics())
+      << "time: solve " << std::setprecision(3) << filter->GetSolveSeconds() << " s, resample "
+      << filter->GetResampleSeconds() << " s, total " << SecondsSince(start) << " s\n"
+      << "wrote:\n";
+  const auto listed = [&out](const char * what, const std::string & path)
+  {
+    if (!path.empty())
+    {
+      out << "  " << what << path << "\n";
+    }
+  };
+  listed("warped image          ", settings.Output);
+  listed("displacement field    ", settings.DisplacementField);
+  listed("inverse field         ", settings.InverseDisplacementField);
+  listed("Jacobian determinant  ", settings.Jacobian);
+  listed("transform             ", settings.Transform);
+  listed("report                ", settings.Report);
+  if (!filter->GetConverged())
+  {
+    err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
+        << " mm); the outputs are written and fold-free, but see the report\n";
+    return ExitFailure;
+  }
+  return ExitSuccess;
+}
+} // namespace
+
+int
+RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  WarpSettings settings;
+  CLI::App app{ "Warp a moving image onto landmarks with a map that never folds: det J > 0 at every output voxel, and\n"
+                "every fixed landmark maps onto its moving landmark within the tolerance (thesis Ch. 4).\n"
+                "ITK's convention: the map T takes output (fixed) points to moving points, output(x) = moving(T(x)).\n"
+                "Coordinates are ITK physical space (LPS, mm); Slicer .fcsv/.mrk.json files are converted from RAS\n"
+                "unless they say LPS.",
+                "foldfree warp" };
+  app.add_option("-m,--moving", settings.Moving, "Image to warp (NIfTI .nii/.nii.gz, MetaImage .mha/.mhd, NRRD, ...)")
+    ->required();
+  app.add_option("--reference",
+                 settings.Reference,
+                 "Image whose grid (origin, spacing, size, direction) the output takes (default: the moving image's)");
+  auto * pairs =
+    app.add_option("-l,--landmarks",
+                   settings.Landmarks,
+                   "Landmark pair CSV: header fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z[,label] (LPS mm)");
+  auto * fixedLandmarks = app.add_option(
+    "--fixed-landmarks",
+    settings.FixedLandmarks,
+    "Landmarks in the fixed (output) space: Slicer .fcsv or .mrk.json, CSV with header x,y,z, or elastix .pts "
+    "(point or index; index refers to the reference grid)");
+  auto * movingLandmarks = app.add_option("--moving-landmarks",
+                                          settings.MovingLandmarks,
+                                          "Where each fixed landmark must map to, in the moving image (same formats, "
+                                          "same order; matched by label when both files label every point; .pts "
+                                          "index refers to the moving image)");
+  pairs->excludes(fixedLandmarks)->excludes(movingLandmarks);
+  fixedLandmarks->needs(movingLandmarks);
+  movingLandmarks->needs(fixedLandmarks);
+  app.add_option("-o,--output", settings.Output, "Warped image (same pixel type as the moving image)")->required();
+  app.add_option("-d,--displacement-field",
+                 settings.DisplacementField,
+                 "Displacement field u(x) = T(x) - x on the output grid, vector image in LPS mm (ITK/ANTs/Slicer "
+                 "convention; use as itk::DisplacementFieldTransform or with antsApplyTransforms)");
+  app.add_option("--inverse-displacement-field",
+                 settings.InverseDisplacementField,
+                 "Inverse field v(y) = T^-1(y) - y on the moving image's grid (each step inverted to 1e-10 mm)");
+  app.add_option(
+    "-j,--jacobian", settings.Jacobian, "Jacobian determinant det dT/dx at every output voxel (analytic, float)");
+  app.add_option("-t,--transform",
+                 settings.Transform,
+                 "Save the map itself (JSON, Documentation/TransformFile.md) for foldfree transform-points");
+  app.add_option("-r,--report",
+                 settings.Report,
+                 "JSON report: iterations, delta per step, landmark residuals, det J, "
+                 "folded voxels, timings");
+  app
+    .add_option("-k,--kernel",
+                settings.Kernel,
+                "Radial basis function: biharmonic (r, ITK's 3-D thin-plate spline kernel), tps (r^2 log r), "
+                "gaussian:SIGMA or wendland:RADIUS (mm)")
+    ->capture_default_str();
+  app.add_option("-i,--interpolation", settings.Interpolation, "linear, nearest (label maps), or bspline (cubic)")
+    ->capture_default_str()
+    ->check(CLI::IsMember({ "linear", "nearest", "bspline" }));
+  app
+    .add_option("--tolerance",
+                settings.Tolerance,
+                "Stop when every landmark is this close to its target, mm (default: 1e-3 of the smallest spacing)")
+    ->check(CLI::PositiveNumber);
+  app.add_option("--safety-factor", settings.SafetyFactor, "s in delta = min(1, s * bound) (Eq. 4.15), in (0, 1)")
+    ->capture_default_str()
+    ->check(CLI::Range(1e-6, 0.999999));
+  app.add_option("--max-iterations", settings.MaximumIterations, "Iteration limit")
+    ->capture_default_str()
+    ->check(CLI::Range(1u, 100000u));
+  app.add_flag("--no-reroute", settings.NoReroute, "Do not reroute crossing landmark paths (may stop short)");
+  app.add_flag("--no-digital-diffeomorphism",
+               settings.NoDigitalDiffeomorphism,
+               "Skip the per-step check that keeps the piecewise-linear map through the voxels unfolded (the strict "
+               "finite-difference test of Liu et al. 2024); det J > 0 at every voxel centre holds either way");
+  app.add_option("--default-value", settings.DefaultValue, "Value of output voxels that map outside the moving image")
+    ->capture_default_str();
+  app.add_option("--threads", settings.Threads, "Number of threads (default: all cores)")->check(CLI::Range(1u, 1024u));
+  app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
+  app.add_flag("-q,--quiet", settings.Quiet, "No progress bar or per-iteration lines");
+
+  if (const auto done = ParseCommandLine(app, args, out, err))
+  {
+    return *done;
+  }
+  if (settings.Landmarks.empty() && settings.FixedLandmarks.empty())
+  {
+    app.exit(CLI::RequiredError("--landmarks or --fixed-landmarks with --moving-landmarks"), out, err);
+    return ExitUsage;
+  }
+
+  return RunReportingErrors(
+    "warp",
+    err,
+    [&]() -> int
+    {
+      const auto checkOutput = [&settings](const std::string & path, const std::string & option)
+      {
+        if (!path.empty())
+        {
+          CheckOutputPath(path, settings.Force, option);
+        }
+      };
+      checkOutput(settings.Output, "--output");
+      checkOutput(settings.DisplacementField, "--displacement-field");
+      checkOutput(settings.InverseDisplacementField, "--inverse-displacement-field");
+      checkOutput(settings.Jacobian, "--jacobian");
+      checkOutput(settings.Transform, "--transform");
+      checkOutput(settings.Report, "--report");
+      CheckDistinctPaths({ settings.Moving, settings.Reference },
+                         { settings.Output,
+                           settings.DisplacementField,
+                           settings.InverseDisplacementField,
+                           settings.Jacobian,
+                           settings.Transform,
+                           settings.Report });
+
+      FoldoverFreeDeformationOptions options;
+      options.Kernel = ParseKernelOption(settings.Kernel, "--kernel");
+      options.SafetyFactor = settings.SafetyFactor;
+      options.MaximumIterations = settings.MaximumIterations;
+      options.RerouteCrossingPaths = !settings.NoReroute;
+      options.Tolerance = 0.0; // the filter's default: 1e-3 of the smallest output spacing
+
+      std::unique_ptr<tbb::global_control> threads;
+      if (settings.Threads > 0)
+      {
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, settings.Threads);
+        itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(settings.Threads);
+      }
+
+      const ImageInformation moving = ReadImageInformation(settings.Moving, "--moving");
+      const ImageInformation reference =
+        settings.Reference.empty() ? moving : ReadImageInformation(settings.Reference, "--reference");
+      if (reference.Dimension != moving.Dimension)
+      {
+        throw InputError("--reference '" + settings.Reference + "' is " + std::to_string(reference.Dimension) +
+                         "-D but --moving '" + settings.Moving + "' is " + std::to_string(moving.Dimension) + "-D");
+      }
+      const LandmarkPairs landmarks =
+        settings.Landmarks.empty()
+          ? ReadLandmarkPairs(settings.FixedLandmarks, settings.MovingLandmarks, &reference.Geometry, &moving.Geometry)
+          : ReadLandmarkPairs(settings.Landmarks);
+      if (moving.Dimension == 2)
+      {
+        return RunWarp<2>(settings, landmarks, options, moving, out, err);
+      }
+      return RunWarp<3>(settings, landmarks, options, moving, out, err);
+    });
+}
+
+} // namespace foldfree

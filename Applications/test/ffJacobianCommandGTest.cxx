@@ -1,0 +1,514 @@
+#include "ffJacobianCommand.h"
+#include "ffCommand.h"
+
+#include "ffCommandRun.h"
+#include "ffTestingHelpers.h"
+
+#include "itkImage.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkVector.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+using foldfree::testing::CommandRun;
+
+CommandRun
+RunJacobian(const std::vector<std::string> & args)
+{
+  return foldfree::testing::RunCommand(foldfree::RunJacobianCommand, args);
+}
+
+template <typename TImage>
+void
+Write(const TImage * image, const fs::path & path)
+{
+  auto writer = itk::ImageFileWriter<TImage>::New();
+  writer->SetInput(image);
+  writer->SetFileName(path.string());
+  writer->Update();
+}
+
+nlohmann::json
+ReadJson(const fs::path & path)
+{
+  std::ifstream file(path);
+  return nlohmann::json::parse(file);
+}
+
+/** A grid with spacing, origin and a direction that is not the identity (Colin27's diag(-1,-1,1) in 3-D). */
+template <typename TImage>
+typename TImage::Pointer
+MakeGrid(const typename TImage::SizeType & size)
+{
+  constexpr unsigned int N = TImage::ImageDimension;
+  auto image = TImage::New();
+  typename TImage::RegionType region;
+  region.SetSize(size);
+  image->SetRegions(region);
+  const double spacing[3] = { 0.9, 1.1, 1.3 };
+  const double origin[3] = { 4.0, 5.5, -7.0 };
+  typename TImage::SpacingType s;
+  typename TImage::PointType o;
+  typename TImage::DirectionType direction;
+  direction.SetIdentity();
+  for (unsigned int d = 0; d < N; ++d)
+  {
+    s[d] = spacing[d];
+    o[d] = origin[d];
+    // diag(-1, -1, 1) in 3-D; in 2-D a rotation by 90 degrees (also not the identity, and det +1).
+    if (N == 3)
+    {
+      direction(d, d) = d < 2 ? -1.0 : 1.0;
+    }
+  }
+  if (N == 2)
+  {
+    direction(0, 0) = 0.0;
+    direction(0, 1) = -1.0;
+    direction(1, 0) = 1.0;
+    direction(1, 1) = 0.0;
+  }
+  image->SetSpacing(s);
+  image->SetOrigin(o);
+  image->SetDirection(direction);
+  image->Allocate();
+  return image;
+}
+
+/** u(x) = (A - I) x + b at every voxel centre x: phi(x) = A x + b, det J = det A everywhere. */
+template <typename TComponent, unsigned int VDimension>
+typename itk::Image<itk::Vector<TComponent, VDimension>, VDimension>::Pointer
+AffineField(const Eigen::Matrix<double, VDimension, VDimension> & a,
+            const Eigen::Matrix<double, VDimension, 1> & b,
+            unsigned int size)
+{
+  using FieldType = itk::Image<itk::Vector<TComponent, VDimension>, VDimension>;
+  typename FieldType::SizeType gridSize;
+  gridSize.Fill(size);
+  auto field = MakeGrid<FieldType>(gridSize);
+  for (itk::ImageRegionIteratorWithIndex<FieldType> it(field, field->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    typename FieldType::PointType point;
+    field->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+    Eigen::Matrix<double, VDimension, 1> x;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      x(d) = point[d];
+    }
+    const Eigen::Matrix<double, VDimension, 1> u = a * x + b - x;
+    typename FieldType::PixelType value;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      value[d] = static_cast<TComponent>(u(d));
+    }
+    it.Set(value);
+  }
+  return field;
+}
+
+Eigen::Matrix3d
+AffineMatrix()
+{
+  Eigen::Matrix3d a;
+  a << 1.1, 0.2, 0.0, -0.1, 0.9, 0.15, 0.05, 0.0, 1.2;
+  return a;
+}
+
+/** Index positions along axis 0 of the folded field: a slab where the map runs backwards (see FoldedSlabField). */
+constexpr double SlabPositions[12] = { 0, 1, 2, 3, 4, 3.5, 3, 6, 7, 8, 9, 10 };
+
+/** phi(x) = M q(index) + origin with q = (p(i), j, k), M = direction * diag(spacing): in index terms the map moves
+ * only along axis 0, to p(i) = SlabPositions[i]. det J is the index-space derivative of p:
+ *  - central differences (p(i+1) - p(i-1)) / 2: 1, 1, 1, 1, 0.25, -0.5, 1.25, 2, 1, 1, 1 and 1 (one-sided at the
+ *    ends): only i = 5 has det J <= 0; min -0.5, max 2;
+ *  - forward differences p(i+1) - p(i): 1, 1, 1, 1, -0.5, -0.5, 3, 1, 1, 1, 1. A voxel is digitally folded if the
+ *    forward or the backward difference is <= 0 (every corner stencil and both central tetrahedra reduce to one of
+ *    them for this map): i = 4, 5, 6.
+ * So 1 slab folds by central differences and 3 by the digital-diffeomorphism test, whatever the direction. A filter
+ * that ignored the direction (diag(-1, -1, 1) here) would get 2 - p' instead: min 0 and max 2.5. */
+itk::Image<itk::Vector<float, 3>, 3>::Pointer
+FoldedSlabField()
+{
+  using FieldType = itk::Image<itk::Vector<float, 3>, 3>;
+  auto field = MakeGrid<FieldType>({ { 12, 6, 5 } });
+  const auto & direction = field->GetDirection();
+  const auto & spacing = field->GetSpacing();
+  for (itk::ImageRegionIteratorWithIndex<FieldType> it(field, field->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto i = it.GetIndex()[0];
+    // u = phi(x) - x = M (q - index) = (p(i) - i) * spacing[0] * (column 0 of the direction).
+    const double shift = (SlabPositions[i] - double(i)) * spacing[0];
+    FieldType::PixelType value;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      value[d] = static_cast<float>(shift * direction(d, 0));
+    }
+    it.Set(value);
+  }
+  return field;
+}
+
+class JacobianCommand : public ::testing::Test
+{
+protected:
+  void
+  SetUp() override
+  {
+    m_Directory = foldfree::testing::TestOutputDirectory(
+      std::string("JacobianCommand.") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+
+  std::string
+  Path(const std::string & name) const
+  {
+    return (m_Directory / name).string();
+  }
+
+  std::vector<std::string>
+  Files() const
+  {
+    std::vector<std::string> names;
+    for (const auto & entry : fs::directory_iterator(m_Directory))
+    {
+      names.push_back(entry.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path m_Directory;
+};
+
+TEST_F(JacobianCommand, AffineFieldHasDetAEverywhereAndNoFolds)
+{
+  const Eigen::Matrix3d a = AffineMatrix();
+  const double detA = a.determinant();
+  const Eigen::Vector3d b(1.5, -2.0, 0.5);
+  // double vectors in MetaImage (exact), float vectors in NIfTI (as ANTs writes them).
+  Write(AffineField<double, 3>(a, b, 12).GetPointer(), Path("affine.mha"));
+  Write(AffineField<float, 3>(a, b, 12).GetPointer(), Path("affine.nii.gz"));
+  for (const auto & [name, tolerance] : { std::pair<std::string, double>{ "affine.mha", 1e-9 },
+                                          std::pair<std::string, double>{ "affine.nii.gz", 1e-5 } })
+  {
+    SCOPED_TRACE(name);
+    const std::string report = Path(name + ".json");
+    const CommandRun run = RunJacobian({ "--field", Path(name), "--report", report, "--quiet" });
+    ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+    EXPECT_NE(run.Out.find("12 x 12 x 12 = 1728 voxels"), std::string::npos) << run.Out;
+    EXPECT_NE(run.Out.find("folded voxels (det J <= 0): 0 "), std::string::npos) << run.Out;
+    const nlohmann::json json = ReadJson(report);
+    EXPECT_EQ(json.at("dimension").get<int>(), 3);
+    EXPECT_EQ(json.at("voxels").get<int>(), 1728);
+    EXPECT_EQ(json.at("voxels_in_statistics").get<int>(), 1728);
+    // Finite differences of an affine map are exact: det J = det A at every voxel, by every stencil.
+    EXPECT_NEAR(json.at("min_det_j").get<double>(), detA, tolerance);
+    EXPECT_NEAR(json.at("max_det_j").get<double>(), detA, tolerance);
+    EXPECT_NEAR(json.at("min_digital_diffeomorphism_det").get<double>(), detA, tolerance);
+    EXPECT_EQ(json.at("folded_voxels_central_difference").get<int>(), 0);
+    EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 0);
+    EXPECT_EQ(json.at("non_diffeomorphic_volume").get<double>(), 0.0);
+    EXPECT_EQ(json.at("non_diffeomorphic_volume_units").get<std::string>(), "mm^3");
+    // log det J is constant: SDlogJ 0, mean log(det A).
+    EXPECT_NEAR(json.at("sd_log_j").get<double>(), 0.0, 1e-5);
+    EXPECT_NEAR(json.at("mean_log_j").get<double>(), std::log(detA), tolerance);
+    EXPECT_NEAR(json.at("spacing")[2].get<double>(), 1.3, 1e-6);
+    EXPECT_NEAR(json.at("direction")[0][0].get<double>(), -1.0, 1e-12);
+  }
+}
+
+TEST_F(JacobianCommand, WritesTheDeterminantImagesOnTheFieldsGrid)
+{
+  const Eigen::Matrix3d a = AffineMatrix();
+  const auto field = AffineField<double, 3>(a, Eigen::Vector3d(0.0, 1.0, 2.0), 12);
+  Write(field.GetPointer(), Path("affine.mha"));
+  const std::string jacobian = Path("detj.nii.gz");
+  const std::string digital = Path("digital.mha");
+  const CommandRun run = RunJacobian({ "-i", Path("affine.mha"), "-j", jacobian, "--digital-image", digital, "-q" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  EXPECT_NE(run.Out.find(jacobian), std::string::npos) << run.Out;
+
+  using ImageType = itk::Image<float, 3>;
+  for (const std::string & path : { jacobian, digital })
+  {
+    SCOPED_TRACE(path);
+    auto reader = itk::ImageFileReader<ImageType>::New();
+    reader->SetFileName(path);
+    reader->Update();
+    const ImageType * image = reader->GetOutput();
+    EXPECT_EQ(image->GetLargestPossibleRegion().GetSize(), field->GetLargestPossibleRegion().GetSize());
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      // NIfTI stores the geometry in float.
+      EXPECT_NEAR(image->GetSpacing()[d], field->GetSpacing()[d], 1e-6);
+      EXPECT_NEAR(image->GetOrigin()[d], field->GetOrigin()[d], 1e-5);
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        EXPECT_NEAR(image->GetDirection()(d, c), field->GetDirection()(d, c), 1e-6);
+      }
+    }
+    float low = 1e9f;
+    float high = -1e9f;
+    for (itk::ImageRegionConstIterator<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+    {
+      low = std::min(low, it.Get());
+      high = std::max(high, it.Get());
+    }
+    EXPECT_NEAR(low, a.determinant(), 1e-6);
+    EXPECT_NEAR(high, a.determinant(), 1e-6);
+  }
+}
+
+TEST_F(JacobianCommand, CountsTheFoldedSlabBothWays)
+{
+  Write(FoldedSlabField().GetPointer(), Path("slab.nii.gz"));
+  const std::string report = Path("slab.json");
+  const std::string digital = Path("digital.nii.gz");
+  const std::string jacobian = Path("detj.mha");
+  const CommandRun run = RunJacobian(
+    { "--field", Path("slab.nii.gz"), "--report", report, "--digital-image", digital, "-j", jacobian, "--quiet" });
+  // Folds are a measurement, not an error.
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  const nlohmann::json json = ReadJson(report);
+  constexpr int slab = 6 * 5;
+  EXPECT_EQ(json.at("voxels").get<int>(), 12 * slab);
+  EXPECT_EQ(json.at("folded_voxels_central_difference").get<int>(), 1 * slab);
+  EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 3 * slab);
+  EXPECT_NEAR(json.at("folded_fraction_digital_diffeomorphism").get<double>(), 3.0 / 12.0, 1e-12);
+  EXPECT_NEAR(json.at("min_det_j").get<double>(), -0.5, 1e-5);
+  EXPECT_NEAR(json.at("max_det_j").get<double>(), 2.0, 1e-5);
+  EXPECT_NEAR(json.at("min_digital_diffeomorphism_det").get<double>(), -0.5, 1e-5);
+  EXPECT_GT(json.at("non_diffeomorphic_volume").get<double>(), 0.0);
+  EXPECT_GT(json.at("sd_log_j").get<double>(), 1.0); // log(1e-9) at the folded slab
+  EXPECT_NE(run.Out.find("folded voxels (det J <= 0): 30 "), std::string::npos) << run.Out;
+  EXPECT_NE(run.Out.find("folded voxels 90 "), std::string::npos) << run.Out;
+
+  // The stencil-minimum image is <= 0 exactly on slabs i = 4, 5, 6.
+  using ImageType = itk::Image<float, 3>;
+  auto reader = itk::ImageFileReader<ImageType>::New();
+  reader->SetFileName(digital);
+  reader->Update();
+  for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(reader->GetOutput(),
+                                                            reader->GetOutput()->GetLargestPossibleRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    const auto i = it.GetIndex()[0];
+    EXPECT_EQ(it.Get() <= 0.0f, i >= 4 && i <= 6) << it.GetIndex();
+  }
+  // det J by central differences of p along axis 0 (one-sided at the ends), voxel by voxel.
+  reader->SetFileName(jacobian);
+  reader->Update();
+  for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(reader->GetOutput(),
+                                                            reader->GetOutput()->GetLargestPossibleRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    const auto i = it.GetIndex()[0];
+    const double expected = i == 0    ? SlabPositions[1] - SlabPositions[0]
+                            : i == 11 ? SlabPositions[11] - SlabPositions[10]
+                                      : 0.5 * (SlabPositions[i + 1] - SlabPositions[i - 1]);
+    EXPECT_NEAR(it.Get(), expected, 1e-5) << it.GetIndex();
+  }
+}
+
+TEST_F(JacobianCommand, MaskRestrictsTheStatistics)
+{
+  Write(FoldedSlabField().GetPointer(), Path("slab.mha"));
+  using MaskType = itk::Image<short, 3>;
+  auto mask = MakeGrid<MaskType>({ { 12, 6, 5 } });
+  for (itk::ImageRegionIteratorWithIndex<MaskType> it(mask, mask->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    // 256 would be 0 as an unsigned char: any non-zero value counts.
+    it.Set(it.GetIndex()[0] <= 3 ? 256 : 0);
+  }
+  Write(mask.GetPointer(), Path("mask.nii.gz"));
+  const std::string report = Path("masked.json");
+  const CommandRun run =
+    RunJacobian({ "--field", Path("slab.mha"), "--mask", Path("mask.nii.gz"), "--report", report, "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  const nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json.at("voxels_in_statistics").get<int>(), 4 * 6 * 5);
+  EXPECT_EQ(json.at("folded_voxels_central_difference").get<int>(), 0);
+  EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 0);
+  EXPECT_NEAR(json.at("min_det_j").get<double>(), 1.0, 1e-5);
+  EXPECT_EQ(json.at("mask").get<std::string>(), Path("mask.nii.gz"));
+
+  // A mask on another grid is refused, naming it.
+  auto other = itk::Image<unsigned char, 3>::New();
+  itk::Image<unsigned char, 3>::RegionType region;
+  region.SetSize({ { 12, 6, 4 } });
+  other->SetRegions(region);
+  other->Allocate(true);
+  Write(other.GetPointer(), Path("other-mask.mha"));
+  const auto before = Files();
+  const CommandRun refused = RunJacobian(
+    { "--field", Path("slab.mha"), "--mask", Path("other-mask.mha"), "--report", Path("refused.json"), "-q" });
+  EXPECT_EQ(refused.Code, foldfree::ExitFailure);
+  EXPECT_NE(refused.Err.find(Path("other-mask.mha")), std::string::npos) << refused.Err;
+  EXPECT_EQ(Files(), before);
+}
+
+TEST_F(JacobianCommand, TwoDimensionalFieldInNifti)
+{
+  Eigen::Matrix2d a;
+  a << 0.8, 0.3, -0.2, 1.25;
+  Write(AffineField<float, 2>(a, Eigen::Vector2d(1.0, -1.0), 9).GetPointer(), Path("affine2d.nii.gz"));
+  const std::string report = Path("affine2d.json");
+  const CommandRun run = RunJacobian({ "--field", Path("affine2d.nii.gz"), "--report", report, "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  const nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json.at("dimension").get<int>(), 2);
+  EXPECT_EQ(json.at("voxels").get<int>(), 81);
+  EXPECT_NEAR(json.at("min_det_j").get<double>(), a.determinant(), 1e-5);
+  EXPECT_NEAR(json.at("max_det_j").get<double>(), a.determinant(), 1e-5);
+  EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 0);
+  EXPECT_EQ(json.at("non_diffeomorphic_volume_units").get<std::string>(), "mm^2");
+}
+
+/** The NIfTI-1 header fields ANTs-style vector images are recognised by. */
+struct NiftiHeader
+{
+  std::int16_t Dim[8]{};
+  std::int16_t Intent{ 0 };
+};
+
+NiftiHeader
+ReadNiftiHeader(const fs::path & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  char bytes[348];
+  file.read(bytes, sizeof(bytes));
+  NiftiHeader header;
+  std::memcpy(header.Dim, bytes + 40, sizeof(header.Dim));
+  std::memcpy(&header.Intent, bytes + 68, sizeof(header.Intent));
+  return header;
+}
+
+TEST_F(JacobianCommand, ReadsTheFiveDimensionalNiftiVectorLayoutOfITKAndANTs)
+{
+  const Eigen::Matrix3d a = AffineMatrix();
+  Write(AffineField<float, 3>(a, Eigen::Vector3d::Zero(), 6).GetPointer(), Path("ants.nii"));
+  // ITK (hence ANTs) stores a 3-D vector image as dim = 5: x, y, z, t = 1, 3 components, intent vector (1007).
+  const NiftiHeader header = ReadNiftiHeader(Path("ants.nii"));
+  ASSERT_EQ(header.Dim[0], 5);
+  EXPECT_EQ(header.Dim[4], 1);
+  EXPECT_EQ(header.Dim[5], 3);
+  EXPECT_EQ(header.Intent, 1007);
+  const std::string report = Path("ants.json");
+  const CommandRun run = RunJacobian({ "--field", Path("ants.nii"), "--report", report, "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  EXPECT_NEAR(ReadJson(report).at("min_det_j").get<double>(), a.determinant(), 1e-5);
+
+  // The same file with intent "displacement vector" (1006, RAS vectors), which ITK 5.2 misreads: refused.
+  std::string bytes = foldfree::testing::ReadText(Path("ants.nii"));
+  const std::int16_t dispvect = 1006;
+  std::memcpy(bytes.data() + 68, &dispvect, sizeof(dispvect));
+  {
+    std::ofstream file(Path("dispvect.nii"), std::ios::binary);
+    file << bytes;
+  }
+  const CommandRun refused =
+    RunJacobian({ "--field", Path("dispvect.nii"), "--report", Path("dispvect.json"), "--quiet" });
+  EXPECT_EQ(refused.Code, foldfree::ExitFailure) << refused.Out;
+  EXPECT_NE(refused.Err.find(Path("dispvect.nii")), std::string::npos) << refused.Err;
+  EXPECT_NE(refused.Err.find("1006"), std::string::npos) << refused.Err;
+  EXPECT_FALSE(fs::exists(Path("dispvect.json")));
+}
+
+TEST_F(JacobianCommand, BadInputFailsNamingTheFileWithoutOutputs)
+{
+  // A scalar image, and a 3-D image with 2 components per voxel.
+  using ScalarType = itk::Image<float, 3>;
+  auto scalar = MakeGrid<ScalarType>({ { 5, 5, 5 } });
+  scalar->FillBuffer(1.0f);
+  Write(scalar.GetPointer(), Path("scalar.nii.gz"));
+  using TwoComponentType = itk::Image<itk::Vector<float, 2>, 3>;
+  auto twoComponents = MakeGrid<TwoComponentType>({ { 5, 5, 5 } });
+  twoComponents->FillBuffer(itk::Vector<float, 2>(0.0f));
+  Write(twoComponents.GetPointer(), Path("two-components.mha"));
+  {
+    std::ofstream text(Path("not-an-image.nii.gz"));
+    text << "hello\n";
+  }
+  const auto before = Files();
+
+  const auto expectFailure = [&](const std::string & field, const std::string & what)
+  {
+    const CommandRun run = RunJacobian({ "--field",
+                                         field,
+                                         "--jacobian",
+                                         Path("detj.nii.gz"),
+                                         "--digital-image",
+                                         Path("digital.nii.gz"),
+                                         "--report",
+                                         Path("report.json"),
+                                         "--quiet" });
+    EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out << run.Err;
+    EXPECT_EQ(run.Err.rfind("foldfree jacobian: ", 0), 0u) << run.Err;
+    EXPECT_NE(run.Err.find(field), std::string::npos) << run.Err;
+    EXPECT_NE(run.Err.find(what), std::string::npos) << "expected '" << what << "' in\n" << run.Err;
+    EXPECT_EQ(Files(), before) << run.Err;
+  };
+  expectFailure(Path("missing.nii.gz"), "no such file");
+  expectFailure(Path("scalar.nii.gz"), "scalar image");
+  expectFailure(Path("two-components.mha"), "2 components");
+  expectFailure(Path("not-an-image.nii.gz"), "--field");
+
+  // Outputs: existing without --force, missing folder, unknown image extension, output = input.
+  const auto field = AffineField<double, 3>(AffineMatrix(), Eigen::Vector3d::Zero(), 5);
+  Write(field.GetPointer(), Path("field.mha"));
+  {
+    std::ofstream existing(Path("existing.json"));
+    existing << "keep\n";
+  }
+  const auto withField = Files();
+  const auto expectOutputFailure = [&](const std::vector<std::string> & args, const std::string & named)
+  {
+    std::vector<std::string> all = { "--field", Path("field.mha"), "--quiet" };
+    all.insert(all.end(), args.begin(), args.end());
+    const CommandRun run = RunJacobian(all);
+    EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out << run.Err;
+    EXPECT_NE(run.Err.find(named), std::string::npos) << "expected '" << named << "' in\n" << run.Err;
+    EXPECT_EQ(Files(), withField) << run.Err;
+  };
+  expectOutputFailure({ "--report", Path("existing.json"), "--jacobian", Path("j.mha") }, Path("existing.json"));
+  EXPECT_EQ(foldfree::testing::ReadText(Path("existing.json")), "keep\n");
+  expectOutputFailure({ "--jacobian", Path("missing-folder/j.mha") }, Path("missing-folder/j.mha"));
+  expectOutputFailure({ "--jacobian", Path("j.unknown") }, Path("j.unknown"));
+  expectOutputFailure({ "--jacobian", Path("field.mha"), "--force" }, Path("field.mha"));
+  const CommandRun forced =
+    RunJacobian({ "--field", Path("field.mha"), "--report", Path("existing.json"), "-f", "-q" });
+  EXPECT_EQ(forced.Code, foldfree::ExitSuccess) << forced.Err;
+  EXPECT_EQ(ReadJson(Path("existing.json")).at("voxels").get<int>(), 125);
+}
+
+TEST(JacobianCommandHelp, ExplainsEveryOptionAndTheConvention)
+{
+  const CommandRun run = RunJacobian({ "--help" });
+  EXPECT_EQ(run.Code, foldfree::ExitSuccess);
+  for (const char * option : { "--field", "--jacobian", "--digital-image", "--mask", "--report", "--force", "--quiet" })
+  {
+    EXPECT_NE(run.Out.find(option), std::string::npos) << option << " missing from\n" << run.Out;
+  }
+  EXPECT_NE(run.Out.find("direction-correct"), std::string::npos) << run.Out;
+  EXPECT_NE(run.Out.find("DisplacementFieldJacobianDeterminantFilter"), std::string::npos) << run.Out;
+  EXPECT_NE(run.Out.find("u(x) = T(x) - x"), std::string::npos) << run.Out;
+  EXPECT_EQ(RunJacobian({}).Code, foldfree::ExitUsage);
+}
+
+} // namespace

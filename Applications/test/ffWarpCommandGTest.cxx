@@ -1,0 +1,323 @@
+// `foldfree warp` in-process on small synthetic volumes: outputs, conventions, report, and every bad-input case.
+#include "ffCommand.h"
+#include "ffWarpCommand.h"
+
+#include "ffCompositeMapJSON.h"
+#include "ffLandmarkFileIO.h"
+#include "ffCommandRun.h"
+#include "ffTestingHelpers.h"
+
+#include "itkDisplacementFieldTransform.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageIOFactory.h"
+#include "itkImageRegionIteratorWithIndex.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace
+{
+namespace fs = std::filesystem;
+using ImageType = itk::Image<unsigned char, 3>;
+
+using foldfree::testing::CommandRun;
+
+CommandRun
+RunWarp(const std::vector<std::string> & args)
+{
+  return foldfree::testing::RunCommand(foldfree::RunWarpCommand, args);
+}
+
+// A 32^3 uint8 volume with Colin27's orientation (direction diag(-1,-1,1)), spacing 1.5 mm, origin (24, 24, -24):
+// LPS x and y run from 24 down to -22.5, z from -24 up to 22.5.
+std::string
+WriteVolume(const fs::path & directory, const std::string & name = "moving.nii.gz")
+{
+  auto image = ImageType::New();
+  ImageType::SizeType size;
+  size.Fill(32);
+  image->SetRegions(size);
+  ImageType::SpacingType spacing;
+  spacing.Fill(1.5);
+  image->SetSpacing(spacing);
+  ImageType::PointType origin;
+  origin[0] = 24.0, origin[1] = 24.0, origin[2] = -24.0;
+  image->SetOrigin(origin);
+  ImageType::DirectionType direction;
+  direction.SetIdentity();
+  direction(0, 0) = -1.0;
+  direction(1, 1) = -1.0;
+  image->SetDirection(direction);
+  image->Allocate();
+  for (itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto index = it.GetIndex();
+    it.Set(static_cast<unsigned char>(20 * ((index[0] / 4 + index[1] / 4 + index[2] / 4) % 10)));
+  }
+  const std::string path = (directory / name).string();
+  auto writer = itk::ImageFileWriter<ImageType>::New();
+  writer->SetInput(image);
+  writer->SetFileName(path);
+  writer->Update();
+  return path;
+}
+
+// Slicer RAS landmarks: LPS = (-x, -y, z). Two of them, 12 mm apart, swap places; four corners stay.
+void
+WriteSwapLandmarks(const fs::path & directory)
+{
+  const std::string header = "# Markups fiducial file version = 4.11\n# CoordinateSystem = RAS\n"
+                             "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID\n";
+  const char * fixedRows[] = { "-6,0,0", "6,0,0", "-15,-15,-15", "15,15,-15", "15,-15,15", "-15,15,15" };
+  const char * movingRows[] = { "6,0,0", "-6,0,0", "-15,-15,-15", "15,15,-15", "15,-15,15", "-15,15,15" };
+  std::ofstream fixed(directory / "fixed.fcsv");
+  std::ofstream moving(directory / "moving.fcsv");
+  fixed << header;
+  moving << header;
+  for (int k = 0; k < 6; ++k)
+  {
+    fixed << "F_" << k << "," << fixedRows[k] << ",0,0,0,1,1,1,0,L" << k << ",,\n";
+    moving << "F_" << k << "," << movingRows[k] << ",0,0,0,1,1,1,0,L" << k << ",,\n";
+  }
+}
+
+std::vector<std::string>
+FilesIn(const fs::path & directory)
+{
+  std::vector<std::string> names;
+  for (const auto & entry : fs::directory_iterator(directory))
+  {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+int
+ComponentTypeOf(const std::string & path)
+{
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  io->SetFileName(path);
+  io->ReadImageInformation();
+  return static_cast<int>(io->GetComponentType());
+}
+} // namespace
+
+TEST(WarpCommand, WritesEveryOutputWithITKConventions)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("WarpCommand.Outputs");
+  const std::string moving = WriteVolume(directory);
+  WriteSwapLandmarks(directory);
+  const auto path = [&directory](const char * name) { return (directory / name).string(); };
+  const CommandRun run = RunWarp({ "--moving",
+                                   moving,
+                                   "--fixed-landmarks",
+                                   path("fixed.fcsv"),
+                                   "--moving-landmarks",
+                                   path("moving.fcsv"),
+                                   "--output",
+                                   path("warped.nii.gz"),
+                                   "--displacement-field",
+                                   path("field.nii.gz"),
+                                   "--inverse-displacement-field",
+                                   path("inverse.mha"),
+                                   "--jacobian",
+                                   path("jacobian.nrrd"),
+                                   "--transform",
+                                   path("transform.json"),
+                                   "--report",
+                                   path("report.json"),
+                                   "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  EXPECT_NE(run.Out.find("wrote:"), std::string::npos) << run.Out;
+  EXPECT_NE(run.Out.find(path("field.nii.gz")), std::string::npos) << run.Out;
+
+  // The warped image keeps the moving image's pixel type.
+  EXPECT_EQ(ComponentTypeOf(path("warped.nii.gz")), static_cast<int>(itk::IOComponentEnum::UCHAR));
+
+  std::ifstream reportFile(path("report.json"));
+  const nlohmann::json report = nlohmann::json::parse(reportFile);
+  EXPECT_TRUE(report.at("converged").get<bool>());
+  EXPECT_EQ(report.at("folded_voxels").get<int>(), 0);
+  EXPECT_GT(report.at("min_det_j").get<double>(), 0.0);
+  EXPECT_EQ(report.at("landmark_pairs").get<int>(), 6);
+  EXPECT_EQ(report.at("voxels").get<int>(), 32 * 32 * 32);
+  EXPECT_LT(report.at("max_landmark_residual_mm").get<double>(), report.at("tolerance_mm").get<double>());
+  EXPECT_DOUBLE_EQ(report.at("tolerance_mm").get<double>(), 1.5e-3);
+  ASSERT_FALSE(report.at("iterations").empty());
+  EXPECT_GT(report.at("iterations")[0].at("delta").get<double>(), 0.0);
+  EXPECT_EQ(report.at("landmark_residuals").size(), 6u);
+  EXPECT_EQ(report.at("landmark_residuals")[0].at("label").get<std::string>(), "L0");
+  EXPECT_EQ(report.at("inverse_failures").get<int>(), 0);
+
+  // The field is ITK's convention (fixed -> moving, LPS mm): re-applied through DisplacementFieldTransform, each
+  // fixed landmark on a voxel centre goes to its moving landmark. Fixed landmark 1 is RAS (-6, 0, 0) = LPS
+  // (6, 0, 0) = index (12, 16, 16); it must map to LPS (-6, 0, 0).
+  using FieldType = itk::Image<itk::Vector<double, 3>, 3>;
+  auto reader = itk::ImageFileReader<FieldType>::New();
+  reader->SetFileName(path("field.nii.gz"));
+  reader->Update();
+  auto fieldTransform = itk::DisplacementFieldTransform<double, 3>::New();
+  fieldTransform->SetDisplacementField(reader->GetOutput());
+  itk::Point<double, 3> landmark;
+  landmark[0] = 6.0, landmark[1] = 0.0, landmark[2] = 0.0;
+  const auto mapped = fieldTransform->TransformPoint(landmark);
+  EXPECT_NEAR(mapped[0], -6.0, 1e-3);
+  EXPECT_NEAR(mapped[1], 0.0, 1e-3);
+  EXPECT_NEAR(mapped[2], 0.0, 1e-3);
+
+  // The inverse field takes the moving landmark back to the fixed one.
+  auto inverseReader = itk::ImageFileReader<FieldType>::New();
+  inverseReader->SetFileName(path("inverse.mha"));
+  inverseReader->Update();
+  auto inverseTransform = itk::DisplacementFieldTransform<double, 3>::New();
+  inverseTransform->SetDisplacementField(inverseReader->GetOutput());
+  const auto back = inverseTransform->TransformPoint(mapped);
+  EXPECT_NEAR(back[0], 6.0, 2e-3);
+
+  // The saved map reproduces the field.
+  const auto map = foldfree::ReadCompositeMap<3>(path("transform.json"));
+  foldfree::VectorType<3> x(6.0, 0.0, 0.0);
+  EXPECT_NEAR(map.TransformPoint(x)(0), -6.0, 1e-3);
+
+  // Nothing is left behind but the outputs and the inputs.
+  EXPECT_EQ(FilesIn(directory),
+            (std::vector<std::string>{ "field.nii.gz",
+                                       "fixed.fcsv",
+                                       "inverse.mha",
+                                       "jacobian.nrrd",
+                                       "moving.fcsv",
+                                       "moving.nii.gz",
+                                       "report.json",
+                                       "transform.json",
+                                       "warped.nii.gz" }));
+
+  // Outputs are not overwritten without --force.
+  const CommandRun again = RunWarp({ "--moving",
+                                     moving,
+                                     "--fixed-landmarks",
+                                     path("fixed.fcsv"),
+                                     "--moving-landmarks",
+                                     path("moving.fcsv"),
+                                     "--output",
+                                     path("warped.nii.gz"),
+                                     "--quiet" });
+  EXPECT_EQ(again.Code, foldfree::ExitFailure);
+  EXPECT_NE(again.Err.find("already exists"), std::string::npos) << again.Err;
+  EXPECT_NE(again.Err.find("--force"), std::string::npos) << again.Err;
+}
+
+TEST(WarpCommand, HelpDocumentsEveryOption)
+{
+  const CommandRun run = RunWarp({ "--help" });
+  EXPECT_EQ(run.Code, foldfree::ExitSuccess);
+  for (const char * option : { "--moving",
+                               "--reference",
+                               "--landmarks",
+                               "--fixed-landmarks",
+                               "--moving-landmarks",
+                               "--output",
+                               "--displacement-field",
+                               "--inverse-displacement-field",
+                               "--jacobian",
+                               "--transform",
+                               "--report",
+                               "--kernel",
+                               "--interpolation",
+                               "--tolerance",
+                               "--safety-factor",
+                               "--max-iterations",
+                               "--no-reroute",
+                               "--no-digital-diffeomorphism",
+                               "--default-value",
+                               "--threads",
+                               "--force",
+                               "--quiet",
+                               "LPS",
+                               "RAS" })
+  {
+    EXPECT_NE(run.Out.find(option), std::string::npos) << option;
+  }
+}
+
+// DESIGN.md "Behaviour on bad input": a clear message naming the file or field, a non-zero exit, no output file.
+TEST(WarpCommand, BadInputFailsWithAMessageAndNoOutput)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("WarpCommand.BadInput");
+  const std::string moving = WriteVolume(directory);
+  WriteSwapLandmarks(directory);
+  const auto path = [&directory](const std::string & name) { return (directory / name).string(); };
+  const auto write = [&path](const std::string & name, const std::string & text)
+  {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  };
+  const std::string pairsHeader = "fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z\n";
+  const std::string corners =
+    "-15,-15,-15,-15,-15,-15\n15,15,-15,15,15,-15\n15,-15,15,15,-15,15\n-15,15,15,-15,15,15\n";
+  const std::string coincident = write("coincident.csv", pairsHeader + corners + "1,2,3,2,2,3\n1,2,3,0,2,3\n");
+  const std::string nan = write("nan.csv", pairsHeader + corners + "1,nan,3,2,2,3\n");
+  const std::string outside = write("outside.csv", pairsHeader + corners + "1,2,3,200,2,3\n");
+  const std::string coplanar =
+    write("coplanar.csv", pairsHeader + "0,0,0,1,0,0\n10,0,0,10,1,0\n0,10,0,0,10,1\n10,10,0,10,10,0\n");
+  const std::string fewer = write("fewer.fcsv",
+                                  "# CoordinateSystem = RAS\n# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,"
+                                  "associatedNodeID\nF_0,-6,0,0,0,0,0,1,1,1,0,L0,,\n");
+  const std::string notAnImage = write("notanimage.nii.gz", "this is not a NIfTI file");
+  const std::string output = path("out.nii.gz");
+
+  struct BadCase
+  {
+    const char * Name;
+    std::vector<std::string> Args;
+    std::string Expected;
+  };
+  const std::vector<BadCase> cases = {
+    { "missing moving image", { "--moving", path("absent.nii.gz"), "--landmarks", coincident }, "absent.nii.gz" },
+    { "unreadable moving image", { "--moving", notAnImage, "--landmarks", coincident }, "notanimage.nii.gz" },
+    { "missing landmark file", { "--moving", moving, "--landmarks", path("absent.csv") }, "absent.csv" },
+    { "count mismatch",
+      { "--moving", moving, "--fixed-landmarks", path("fixed.fcsv"), "--moving-landmarks", fewer },
+      "count mismatch" },
+    { "coincident landmarks", { "--moving", moving, "--landmarks", coincident }, "coincide" },
+    { "NaN coordinate", { "--moving", moving, "--landmarks", nan }, "nan.csv" },
+    { "landmark outside the image", { "--moving", moving, "--landmarks", outside }, "outside" },
+    { "coplanar landmarks", { "--moving", moving, "--landmarks", coplanar }, "lie on one plane" },
+    { "gaussian without sigma",
+      { "--moving", moving, "--landmarks", outside, "--kernel", "gaussian" },
+      "gaussian and wendland need a width" },
+    { "negative sigma", { "--moving", moving, "--landmarks", outside, "--kernel", "gaussian:-3" }, "--kernel" },
+    { "unknown kernel", { "--moving", moving, "--landmarks", outside, "--kernel", "cubic" }, "unknown kernel" },
+    { "output folder missing",
+      { "--moving", moving, "--landmarks", outside, "--output", path("no/such/folder/out.nii.gz") },
+      "does not exist" },
+    { "output is the input", { "--moving", moving, "--landmarks", outside, "--output", moving, "--force" }, "input" },
+  };
+  for (const BadCase & bad : cases)
+  {
+    const auto before = FilesIn(directory);
+    std::vector<std::string> args = bad.Args;
+    if (std::find(args.begin(), args.end(), "--output") == args.end())
+    {
+      args.insert(args.end(), { "--output", output, "--report", path("report.json"), "-d", path("field.nii.gz") });
+    }
+    args.push_back("--quiet");
+    const CommandRun run = RunWarp(args);
+    EXPECT_EQ(run.Code, foldfree::ExitFailure) << bad.Name << ": " << run.Err;
+    EXPECT_NE(run.Err.find(bad.Expected), std::string::npos) << bad.Name << ": " << run.Err;
+    EXPECT_EQ(FilesIn(directory), before) << bad.Name << " left a file behind";
+  }
+
+  // Usage errors: exit 2, nothing written.
+  const CommandRun noLandmarks = RunWarp({ "--moving", moving, "--output", output });
+  EXPECT_EQ(noLandmarks.Code, foldfree::ExitUsage) << noLandmarks.Err;
+  const CommandRun both = RunWarp(
+    { "--moving", moving, "--output", output, "--landmarks", coincident, "--fixed-landmarks", path("fixed.fcsv") });
+  EXPECT_EQ(both.Code, foldfree::ExitUsage) << both.Err;
+  EXPECT_FALSE(fs::exists(output));
+}

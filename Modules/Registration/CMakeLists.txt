@@ -1,0 +1,20 @@
+# FoldFreeRegistration: see module.cmake. The ITK classes are templates in include/ (.h + .hxx); the library holds
+# the parts that are not templates on ITK types: landmark files and the JSON transform file.
+add_library(FoldFreeRegistration
+  src/ffLandmarkFileIO.cxx
+  src/ffCompositeMapJSON.cxx)
+add_library(FoldFree::Registration ALIAS FoldFreeRegistration)
+target_include_directories(FoldFreeRegistration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(FoldFreeRegistration
+  PUBLIC FoldFree::Core ${ITK_LIBRARIES}
+  PRIVATE nlohmann_json::nlohmann_json)
+# Debian's ITK bundles Eigen 3.3.9 in the namespace Eigen, unmangled; itkTransform.h pulls it in through
+# itkSymmetricEigenAnalysis.h, and mixed with the system Eigen 3.4 that Core uses it does not compile (and would
+# break the one-definition rule if it did). ITK_USE_SYSTEM_EIGEN makes ITK's headers include the system Eigen, so
+# every translation unit sees one Eigen; ITK's compiled libraries do not expose Eigen types.
+target_compile_definitions(FoldFreeRegistration PUBLIC ITK_USE_SYSTEM_EIGEN)
+foldfree_target_defaults(FoldFreeRegistration)
+
+if(BUILD_TESTING)
+  add_subdirectory(test)
+endif()

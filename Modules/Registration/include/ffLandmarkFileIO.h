@@ -1,0 +1,119 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace foldfree
+{
+
+/** Coordinate system of the points in a landmark file. ITK's physical space is LPS; 3D Slicer's world is RAS.
+ * They differ by the sign of x and y. */
+enum class CoordinateSystem
+{
+  LPS,
+  RAS
+};
+
+/** \class LandmarkSet
+ * \brief One set of landmarks, always in ITK physical space (LPS, mm) whatever the file held.
+ * \ingroup FoldFreeRegistration
+ */
+struct LandmarkSet
+{
+  /** #L by 3 points, LPS, mm. */
+  Eigen::MatrixXd Points;
+  /** #L labels ("" where the file has none) after a read; empty or #L for a write. */
+  std::vector<std::string> Labels;
+};
+
+/** \class ImageGeometry
+ * \brief The image grid that elastix `index` points refer to, in ITK's convention:
+ * physical = Origin + Direction * diag(Spacing) * index, for a continuous voxel index.
+ * \ingroup FoldFreeRegistration
+ */
+struct ImageGeometry
+{
+  /** physical position of voxel index (0,0,0), LPS, mm */
+  Eigen::Vector3d Origin{ Eigen::Vector3d::Zero() };
+  /** voxel size along each index axis, mm, > 0 */
+  Eigen::Vector3d Spacing{ Eigen::Vector3d::Ones() };
+  /** column j is the LPS direction of index axis j; must be invertible */
+  Eigen::Matrix3d Direction{ Eigen::Matrix3d::Identity() };
+};
+
+/** \class LandmarkPairs
+ * \brief Corresponding fixed and moving landmarks (ITK convention: the transform maps Fixed(i) to Moving(i)).
+ * \ingroup FoldFreeRegistration
+ */
+struct LandmarkPairs
+{
+  /** #L by 3 fixed-space points, LPS, mm */
+  Eigen::MatrixXd Fixed;
+  /** #L by 3 moving-space points, LPS, mm, row i corresponding to Fixed row i */
+  Eigen::MatrixXd Moving;
+  /** #L labels ("" where the files have none) */
+  std::vector<std::string> Labels;
+};
+
+/** Reads one landmark set; the format comes from the extension (case-insensitive):
+ * - `.fcsv` Slicer Markups fiducial CSV. RAS unless the header line `# CoordinateSystem = ` says `1`/`LPS`
+ *   (`0`/`RAS` is RAS; Slicer before 4.11 wrote no such line and meant RAS; `2`/`IJK` is refused). The
+ *   `# columns = ` header locates x, y, z and label (Slicer 3 files put label first); without it the columns
+ *   are id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID. Quoted fields may hold commas.
+ * - `.mrk.json` Slicer Markups JSON: the first markup's controlPoints; its coordinateSystem (`RAS` when absent)
+ *   and coordinateUnits (must be mm when present). A control point whose positionStatus is present and not
+ *   `defined` is refused rather than skipped, because skipping it would shift every later pair.
+ * - `.csv`, `.txt` a header row naming x, y[, z] and optionally label (any order, case-insensitive), then one
+ *   point per row, LPS mm; `#` lines are comments; a missing z column means z = 0.
+ * - `.pts` elastix/transformix: `point` or `index`, the count, then one point per line (2 or 3 numbers; 2 means
+ *   z = 0). `point` is LPS physical; `index` is a continuous voxel index of `geometry`, which must be given.
+ *
+ * `geometry` is used only for `.pts` index files.
+ * Throws InputError, its message beginning with `path` and naming the line and field where one is at fault:
+ * unknown extension (the message lists the supported ones), missing or unreadable file, malformed number,
+ * NaN/Inf, no points, a .pts count that does not match its lines, an IJK or unknown coordinate system.
+ * @return #L points in LPS mm and #L labels */
+LandmarkSet
+ReadLandmarkSet(const std::string & path, const ImageGeometry * geometry = nullptr);
+
+/** Writes `set` (LPS mm) in the format of the extension of `path` (see ReadLandmarkSet), converted to `system`:
+ * .fcsv and .mrk.json state the system they hold; .csv/.txt and .pts hold LPS only, so RAS is refused there.
+ * `pointsAsIndex` writes a .pts `index` file of `geometry` (only .pts). Numbers are written so that they read back
+ * to the same double. The file is written to a temporary file and renamed into place, and everything is validated
+ * before anything is created: on InputError (message beginning with `path`) no file is left behind. Throws for:
+ * not #L by 3 with #L >= 1, NaN/Inf, a label count other than 0 or #L, line breaks in labels of CSV formats,
+ * RAS or index where the format cannot hold them, a missing or non-invertible geometry, an unwritable path. */
+void
+WriteLandmarkSet(const std::string & path,
+                 const LandmarkSet & set,
+                 CoordinateSystem system = CoordinateSystem::LPS,
+                 bool pointsAsIndex = false,
+                 const ImageGeometry * geometry = nullptr);
+
+/** Reads a landmark pair CSV (fixed_x..moving_z header, see ReadLandmarkPairTable). A 2-D table gets z = 0.
+ * Throws InputError with a message beginning with `pairsPath`. */
+LandmarkPairs
+ReadLandmarkPairs(const std::string & pairsPath);
+
+/** Reads fixed and moving landmarks from two single-set files, of any formats ReadLandmarkSet reads (they may
+ * differ); `geometry` applies to `.pts` index points in either file. Points pair up by order, except when every
+ * point of both files has a label, the labels are unique in each file and both files hold the same labels in a
+ * different order: then moving points are reordered to pair up by label (Slicer users often place the same
+ * named landmarks in a different order). Labels are the fixed file's, or the moving file's where those are "".
+ * Throws InputError as ReadLandmarkSet does, and when the counts differ (naming both files and both counts). */
+LandmarkPairs
+ReadLandmarkPairs(const std::string & fixedPath,
+                  const std::string & movingPath,
+                  const ImageGeometry * geometry = nullptr);
+
+/** As above, with a geometry per file: `.pts` index points of the fixed file refer to the fixed (reference) grid,
+ * those of the moving file to the moving image's grid. */
+LandmarkPairs
+ReadLandmarkPairs(const std::string & fixedPath,
+                  const std::string & movingPath,
+                  const ImageGeometry * fixedGeometry,
+                  const ImageGeometry * movingGeometry);
+
+} // namespace foldfree
