@@ -48,7 +48,7 @@ struct WarpSettings
   double SafetyFactor{ 0.9 };
   unsigned int MaximumIterations{ 200 };
   bool NoReroute{ false };
-  bool NoDigitalDiffeomorphism{ false };
+  std::string DigitalDiffeomorphism{ "report" };
   double DefaultValue{ 0.0 };
   unsigned int Threads{ 0 };
   bool Force{ false };
@@ -88,25 +88,21 @@ ToITKPoints(const Eigen::MatrixXd & points, const std::string & what)
   return result;
 }
 
+template <typename TFilter>
 std::string
-DigitalDiffeomorphismSummary(bool enforced, const DigitalDiffeomorphismStepStatistics & statistics)
+DigitalDiffeomorphismSummary(const std::string & mode, const TFilter & filter)
 {
-  if (!enforced)
+  if (mode == "off")
   {
-    return "digital-diffeomorphism check: off\n";
+    return "strict finite-difference test: not run (--digital-diffeomorphism off)\n";
   }
   std::ostringstream text;
-  text << "digital-diffeomorphism check: " << statistics.Halvings << " step halvings";
-  if (statistics.UnconstrainedSteps > 0)
+  text << "strict finite-difference test (Liu et al. 2024): " << filter.GetDigitallyFoldedVoxels() << " voxels fail it";
+  if (mode == "enforce")
   {
-    text << "; " << statistics.UnconstrainedSteps
-         << " step(s) could not be kept digitally unfolded: " << statistics.FoldedVoxels
-         << " voxels fail the strict finite-difference test (the piecewise-linear map through the voxels; det J > 0 "
-            "at every voxel centre holds)";
-  }
-  else
-  {
-    text << "; the field passes the strict finite-difference test (0 voxels)";
+    const auto & statistics = filter.GetDigitalDiffeomorphismStatistics();
+    text << " (enforced: " << statistics.Halvings << " step halvings, " << statistics.UnconstrainedSteps
+         << " steps it could not constrain)";
   }
   return text.str() + "\n";
 }
@@ -184,7 +180,8 @@ RunWarp(const WarpSettings & settings,
     };
   }
   filter->SetOptions(options);
-  filter->SetEnforceDigitalDiffeomorphism(!settings.NoDigitalDiffeomorphism);
+  filter->SetEnforceDigitalDiffeomorphism(settings.DigitalDiffeomorphism == "enforce");
+  filter->SetCountDigitallyFoldedVoxels(settings.DigitalDiffeomorphism != "off");
   try
   {
     filter->Update();
@@ -277,10 +274,13 @@ RunWarp(const WarpSettings & settings,
   report["max_det_j"] = filter->GetMaximumJacobianDeterminant();
   report["folded_voxels"] = filter->GetFoldedVoxels();
   const auto & digital = filter->GetDigitalDiffeomorphismStatistics();
-  report["digital_diffeomorphism"] = { { "enforced", !settings.NoDigitalDiffeomorphism },
+  report["digital_diffeomorphism"] = { { "mode", settings.DigitalDiffeomorphism },
                                        { "halvings", digital.Halvings },
-                                       { "unconstrained_steps", digital.UnconstrainedSteps },
-                                       { "folded_voxels", digital.FoldedVoxels } };
+                                       { "unconstrained_steps", digital.UnconstrainedSteps } };
+  if (settings.DigitalDiffeomorphism != "off")
+  {
+    report["digital_diffeomorphism"]["folded_voxels"] = filter->GetDigitallyFoldedVoxels();
+  }
   if (!settings.InverseDisplacementField.empty())
   {
     report["inverse_failures"] = inverseFailures;
@@ -309,9 +309,9 @@ RunWarp(const WarpSettings & settings,
       << largestResidual << " mm (tolerance " << tolerance << " mm)\n"
       << "det J: min " << filter->GetMinimumJacobianDeterminant() << ", max " << filter->GetMaximumJacobianDeterminant()
       << ", folded voxels " << filter->GetFoldedVoxels() << "\n"
-      << DigitalDiffeomorphismSummary(!settings.NoDigitalDiffeomorphism, filter->GetDigitalDiffeomorphismStatistics())
-      << "time: solve " << std::setprecision(3) << filter->GetSolveSeconds() << " s, resample "
-      << filter->GetResampleSeconds() << " s, total " << SecondsSince(start) << " s\n"
+      << DigitalDiffeomorphismSummary(settings.DigitalDiffeomorphism, *filter) << "time: solve " << std::setprecision(3)
+      << filter->GetSolveSeconds() << " s, resample " << filter->GetResampleSeconds() << " s, total "
+      << SecondsSince(start) << " s\n"
       << "wrote:\n";
   const auto listed = [&out](const char * what, const std::string & path)
   {
@@ -406,10 +406,14 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     ->capture_default_str()
     ->check(CLI::Range(1u, 100000u));
   app.add_flag("--no-reroute", settings.NoReroute, "Do not reroute crossing landmark paths (may stop short)");
-  app.add_flag("--no-digital-diffeomorphism",
-               settings.NoDigitalDiffeomorphism,
-               "Skip the per-step check that keeps the piecewise-linear map through the voxels unfolded (the strict "
-               "finite-difference test of Liu et al. 2024); det J > 0 at every voxel centre holds either way");
+  app
+    .add_option("--digital-diffeomorphism",
+                settings.DigitalDiffeomorphism,
+                "The strict finite-difference fold test of the piecewise-linear map through the voxels (Liu et al. "
+                "2024; det J > 0 at every voxel centre holds in every mode): report (count the voxels that fail "
+                "it), enforce (also shorten steps so that none starts failing; slower), or off")
+    ->capture_default_str()
+    ->check(CLI::IsMember({ "off", "report", "enforce" }));
   app.add_option("--default-value", settings.DefaultValue, "Value of output voxels that map outside the moving image")
     ->capture_default_str();
   app.add_option("--threads", settings.Threads, "Number of threads (default: all cores)")->check(CLI::Range(1u, 1024u));

@@ -154,6 +154,8 @@ TEST(WarpCommand, WritesEveryOutputWithITKConventions)
   EXPECT_EQ(report.at("landmark_residuals").size(), 6u);
   EXPECT_EQ(report.at("landmark_residuals")[0].at("label").get<std::string>(), "L0");
   EXPECT_EQ(report.at("inverse_failures").get<int>(), 0);
+  EXPECT_EQ(report.at("digital_diffeomorphism").at("mode").get<std::string>(), "report");
+  EXPECT_GE(report.at("digital_diffeomorphism").at("folded_voxels").get<int>(), 0);
 
   // The field is ITK's convention (fixed -> moving, LPS mm): re-applied through DisplacementFieldTransform, each
   // fixed landmark on a voxel centre goes to its moving landmark. Fixed landmark 1 is RAS (-6, 0, 0) = LPS
@@ -233,7 +235,7 @@ TEST(WarpCommand, HelpDocumentsEveryOption)
                                "--safety-factor",
                                "--max-iterations",
                                "--no-reroute",
-                               "--no-digital-diffeomorphism",
+                               "--digital-diffeomorphism",
                                "--default-value",
                                "--threads",
                                "--force",

@@ -56,10 +56,12 @@ using Clock = std::chrono::steady_clock;
 
 // The checks the smoke test relies on (this project's promise, not a tuning target).
 constexpr double MaximumLandmarkResidual = 1e-3; // mm
+// The stencils of a voxel reach its 26 neighbours, at most sqrt(3) mm away on Colin27's 1 mm grid.
+constexpr double NextToLandmark = 1.8; // mm
 
 constexpr const char * MethodITK = "itk";
 constexpr const char * MethodFoldFree = "foldfree";
-constexpr const char * MethodFoldFreeNoDD = "foldfree-nodd";
+constexpr const char * MethodFoldFreeDD = "foldfree-dd";
 
 double
 Seconds(Clock::time_point from, Clock::time_point to)
@@ -287,6 +289,8 @@ struct Result
   double NonDiffeomorphicVolume{ 0.0 };
   /** Farthest digitally folded voxel from its nearest fixed landmark, mm (0 without folds). */
   double DigitalFoldDistanceToLandmark{ 0.0 };
+  /** Digitally folded voxels within NextToLandmark of a fixed landmark (the stencils touching its voxel). */
+  itk::SizeValueType DigitalFoldsNextToLandmark{ 0 };
   double MaximumResidual{ 0.0 };
   // FoldFree only.
   bool IsFoldFree{ false };
@@ -303,6 +307,7 @@ struct Result
   /** The limiter's own count of digitally folded voxels after its last unconstrained step. */
   long LimiterFoldedVoxels{ 0 };
   itk::SizeValueType FilterFoldedVoxels{ 0 };
+  std::vector<foldfree::IterationRecord> Steps;
   double AnalyticMinimumJacobian{ 0.0 };
 };
 
@@ -335,6 +340,7 @@ Analyse(const FieldType * field, const std::vector<PointType> & fixed, Result & 
         nearest = std::min(nearest, x.EuclideanDistanceTo(landmark));
       }
       result.DigitalFoldDistanceToLandmark = std::max(result.DigitalFoldDistanceToLandmark, nearest);
+      result.DigitalFoldsNextToLandmark += nearest <= NextToLandmark ? 1 : 0;
     }
   }
 }
@@ -403,7 +409,7 @@ Result
 RunFoldFree(const ImageType * image, const Case & c, bool enforceDigitalDiffeomorphism)
 {
   Result result;
-  result.Method = enforceDigitalDiffeomorphism ? MethodFoldFree : MethodFoldFreeNoDD;
+  result.Method = enforceDigitalDiffeomorphism ? MethodFoldFreeDD : MethodFoldFree;
   result.IsFoldFree = true;
   auto filter = FilterType::New();
   filter->SetMovingImage(image);
@@ -432,6 +438,7 @@ RunFoldFree(const ImageType * image, const Case & c, bool enforceDigitalDiffeomo
   result.Converged = filter->GetConverged();
   result.StopReason = filter->GetStopReason();
   result.Iterations = filter->GetIterations().size();
+  result.Steps = filter->GetIterations();
   result.SolveSeconds = filter->GetSolveSeconds();
   result.ResampleSeconds = filter->GetResampleSeconds();
   result.Halvings = filter->GetDigitalDiffeomorphismStatistics().Halvings;
@@ -486,6 +493,7 @@ ToJSON(const Result & r)
   j["min_digital_diffeomorphism_determinant"] = r.MinimumDigitalDeterminant;
   j["non_diffeomorphic_volume_mm3"] = r.NonDiffeomorphicVolume;
   j["digital_fold_max_distance_to_fixed_landmark_mm"] = r.DigitalFoldDistanceToLandmark;
+  j["digital_folds_within_1_8_mm_of_fixed_landmark"] = r.DigitalFoldsNextToLandmark;
   j["max_landmark_residual_mm"] = r.MaximumResidual;
   if (r.IsFoldFree)
   {
@@ -502,6 +510,15 @@ ToJSON(const Result & r)
     j["digital_diffeomorphism_limiter_folded_voxels"] = r.LimiterFoldedVoxels;
     j["filter_folded_voxels"] = r.FilterFoldedVoxels;
     j["analytic_min_det_j"] = r.AnalyticMinimumJacobian;
+    for (const foldfree::IterationRecord & step : r.Steps)
+    {
+      j["steps"].push_back({ { "step_length", step.StepLength },
+                             { "step_length_bound", step.StepLengthBound },
+                             { "residual_mm", step.Residual },
+                             { "min_step_det", step.MinimumStepDeterminant },
+                             { "rerouted_pairs", step.ReroutedPairs },
+                             { "seconds", step.Seconds } });
+    }
   }
   return j;
 }
@@ -562,9 +579,11 @@ PrintCase(const Case & c, const std::vector<Result> & results)
   {
     if (r.DigitalFolded > 0)
     {
-      std::printf("  %s: the digitally folded voxels lie within %.1f mm of a fixed landmark; non-diffeomorphic volume "
-                  "%.3g mm^3, min stencil det %.3g\n",
+      std::printf("  %s: digitally folded voxels: %lu within %.1f mm of a fixed landmark, farthest %.1f mm; "
+                  "non-diffeomorphic volume %.3g mm^3, min stencil det %.3g\n",
                   r.Method.c_str(),
+                  static_cast<unsigned long>(r.DigitalFoldsNextToLandmark),
+                  NextToLandmark,
                   r.DigitalFoldDistanceToLandmark,
                   r.NonDiffeomorphicVolume,
                   r.MinimumDigitalDeterminant);
@@ -590,7 +609,7 @@ PrintCase(const Case & c, const std::vector<Result> & results)
                 r.AnalyticMinimumJacobian,
                 static_cast<unsigned long>(r.FilterFoldedVoxels),
                 outcome.c_str());
-    if (r.Method == MethodFoldFree)
+    if (r.Method == MethodFoldFreeDD)
     {
       std::printf(
         "    digital check: %u halvings, %u unconstrained steps (limiter's count after the last: %ld folded)\n",
@@ -599,16 +618,16 @@ PrintCase(const Case & c, const std::vector<Result> & results)
         r.LimiterFoldedVoxels);
     }
   }
-  const Result * withDD = Find(results, MethodFoldFree);
-  const Result * withoutDD = Find(results, MethodFoldFreeNoDD);
+  const Result * withDD = Find(results, MethodFoldFreeDD);
+  const Result * withoutDD = Find(results, MethodFoldFree);
   std::printf("%s time ratio:", c.Name.c_str());
   if (itkResult && withDD)
   {
-    std::printf(" foldfree / ITK TPS = %.2f", withDD->Seconds / itkResult->Seconds);
+    std::printf(" foldfree-dd / ITK TPS = %.2f", withDD->Seconds / itkResult->Seconds);
   }
   if (itkResult && withoutDD)
   {
-    std::printf("%s foldfree-nodd / ITK TPS = %.2f", withDD ? "," : "", withoutDD->Seconds / itkResult->Seconds);
+    std::printf("%s foldfree / ITK TPS = %.2f", withDD ? "," : "", withoutDD->Seconds / itkResult->Seconds);
   }
   if (withDD && withoutDD && withoutDD->Iterations > 0)
   {
@@ -666,13 +685,13 @@ public:
 struct Settings
 {
   std::vector<std::string> Cases{ "smooth12", "random60", "swap" };
-  std::vector<std::string> Methods{ MethodITK, MethodFoldFree, MethodFoldFreeNoDD };
+  std::vector<std::string> Methods{ MethodITK, MethodFoldFree, MethodFoldFreeDD };
   int Threads{ 2 };
   std::string JSONPath;
 };
 
 const char * const Usage =
-  "usage: ffColin27WarpBenchmark [--case smooth12|random60|swap|all] [--method itk|foldfree|foldfree-nodd|all]\n"
+  "usage: ffColin27WarpBenchmark [--case smooth12|random60|swap|all] [--method itk|foldfree|foldfree-dd|all]\n"
   "                              [--threads N] [--json FILE] [--smoke]\n"
   "  --case, --method  comma-separated lists; default all (every case and method in this one process)\n"
   "  --threads N       ITK and TBB threads (default 2)\n"
@@ -837,7 +856,7 @@ Run(const Settings & settings)
       }
       else
       {
-        results.push_back(RunFoldFree(image, c, method == MethodFoldFree));
+        results.push_back(RunFoldFree(image, c, method == MethodFoldFreeDD));
       }
       const auto found = Failures(c, results.back());
       failures.insert(failures.end(), found.begin(), found.end());

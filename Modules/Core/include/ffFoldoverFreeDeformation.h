@@ -112,12 +112,13 @@ public:
 
   /** Deforms the samples so that `source` lands on `target`. Throws InputError on invalid input (count
    * mismatch, NaN, too few, coincident or degenerate points, invalid options).
-   * @param[in] samples  #X by VDimension points the step length is checked at and that are moved
+   * @param[in] samples  #X by VDimension points the step length is checked at and that are moved (taken by value:
+   *                     pass an rvalue to let the result's Positions reuse its storage)
    * @param[in] source   #C by VDimension constraint points C^(0)
    * @param[in] target   #C by VDimension their targets C*
    */
   DeformationResult<VDimension>
-  Solve(const PointMatrixType & samples, const PointMatrixType & source, const PointMatrixType & target) const;
+  Solve(PointMatrixType samples, const PointMatrixType & source, const PointMatrixType & target) const;
 
 private:
   FoldoverFreeDeformationOptions m_Options;
@@ -126,12 +127,12 @@ private:
 /** One-shot form of FoldoverFreeDeformation::Solve. */
 template <unsigned int VDimension>
 DeformationResult<VDimension>
-DeformFoldoverFree(const PointMatrix<VDimension> & samples,
+DeformFoldoverFree(PointMatrix<VDimension> samples,
                    const PointMatrix<VDimension> & source,
                    const PointMatrix<VDimension> & target,
                    const FoldoverFreeDeformationOptions & options = {})
 {
-  return FoldoverFreeDeformation<VDimension>(options).Solve(samples, source, target);
+  return FoldoverFreeDeformation<VDimension>(options).Solve(std::move(samples), source, target);
 }
 
 extern template struct DeformationResult<2>;

@@ -45,7 +45,7 @@ FoldoverFreeDeformation<VDimension>::FoldoverFreeDeformation(FoldoverFreeDeforma
 
 template <unsigned int VDimension>
 DeformationResult<VDimension>
-FoldoverFreeDeformation<VDimension>::Solve(const PointMatrixType & samples,
+FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
                                            const PointMatrixType & source,
                                            const PointMatrixType & target) const
 {
@@ -62,8 +62,8 @@ FoldoverFreeDeformation<VDimension>::Solve(const PointMatrixType & samples,
 
   const FoldoverFreeDeformationOptions & options = m_Options;
   DeformationResult<VDimension> result;
-  result.Positions = samples;
   result.LogJacobianDeterminant = Eigen::VectorXd::Zero(samples.rows());
+  result.Positions = std::move(samples);
   PointMatrixType constraints = source;
 
   double crossingFraction = options.CrossingFraction;

@@ -138,43 +138,42 @@ AccumulatePoint(const RadialTermsInput & input, const double (&x)[VDimension], d
   }
 }
 
-// Calls f(profile) with the profile type of the input's kernel.
-template <typename TFunction>
-inline __attribute__((always_inline)) void
-WithProfile(KernelType kernel, TFunction && f)
-{
-  switch (kernel)
-  {
-    case KernelType::ThinPlateSpline:
-      f(ThinPlateSplineProfile{});
-      break;
-    case KernelType::Gaussian:
-      f(GaussianProfile{});
-      break;
-    case KernelType::Wendland:
-      f(WendlandProfile{});
-      break;
-    case KernelType::Biharmonic:
-    default:
-      f(BiharmonicProfile{});
-      break;
-  }
-}
-
+// The switch sits in each target_clones function itself (through these always-inline helpers): a lambda or any
+// other out-of-line callee would be compiled once for the baseline instruction set, and the hot loop with it.
 template <int VDimension>
 inline __attribute__((always_inline)) void
 DispatchBlock(const RadialTermsInput & input, const double (&x)[VDimension][W], double * u, double * g, double * cusp)
 {
-  WithProfile(input.Kernel,
-              [&](auto profile) { AccumulateBlock<VDimension, decltype(profile)>(input, x, u, g, cusp); });
+  switch (input.Kernel)
+  {
+    case KernelType::ThinPlateSpline:
+      return AccumulateBlock<VDimension, ThinPlateSplineProfile>(input, x, u, g, cusp);
+    case KernelType::Gaussian:
+      return AccumulateBlock<VDimension, GaussianProfile>(input, x, u, g, cusp);
+    case KernelType::Wendland:
+      return AccumulateBlock<VDimension, WendlandProfile>(input, x, u, g, cusp);
+    case KernelType::Biharmonic:
+    default:
+      return AccumulateBlock<VDimension, BiharmonicProfile>(input, x, u, g, cusp);
+  }
 }
 
 template <int VDimension>
 inline __attribute__((always_inline)) void
 DispatchPoint(const RadialTermsInput & input, const double (&x)[VDimension], double * u, double * g, double * cusp)
 {
-  WithProfile(input.Kernel,
-              [&](auto profile) { AccumulatePoint<VDimension, decltype(profile)>(input, x, u, g, cusp); });
+  switch (input.Kernel)
+  {
+    case KernelType::ThinPlateSpline:
+      return AccumulatePoint<VDimension, ThinPlateSplineProfile>(input, x, u, g, cusp);
+    case KernelType::Gaussian:
+      return AccumulatePoint<VDimension, GaussianProfile>(input, x, u, g, cusp);
+    case KernelType::Wendland:
+      return AccumulatePoint<VDimension, WendlandProfile>(input, x, u, g, cusp);
+    case KernelType::Biharmonic:
+    default:
+      return AccumulatePoint<VDimension, BiharmonicProfile>(input, x, u, g, cusp);
+  }
 }
 } // namespace
 

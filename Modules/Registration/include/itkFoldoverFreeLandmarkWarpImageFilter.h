@@ -127,12 +127,20 @@ public:
   itkGetConstMacro(UseReferenceImage, bool);
   itkBooleanMacro(UseReferenceImage);
 
-  /** On (default): every step is also shortened, if need be, until the piecewise-linear map through the output
-   * voxels is a digital diffeomorphism (Liu et al. 2024; foldfree::DigitalDiffeomorphismStepLimiter), so the
-   * displacement field passes the strict finite-difference fold tests and not only det J > 0 at the centres. */
+  /** Off by default. On: every step is also shortened, if need be, until it folds no cell of the piecewise-linear map
+   * through the output voxels that was not folded before (the strict finite-difference criterion of Liu et al. 2024;
+   * foldfree::DigitalDiffeomorphismStepLimiter). det J > 0 at every voxel centre holds either way; see
+   * Documentation/Registration.md for what the check achieves and costs. Implies CountDigitallyFoldedVoxels. */
   itkSetMacro(EnforceDigitalDiffeomorphism, bool);
   itkGetConstMacro(EnforceDigitalDiffeomorphism, bool);
   itkBooleanMacro(EnforceDigitalDiffeomorphism);
+  /** Off by default. On: after the solve, count the output voxels that fail the strict finite-difference test
+   * (one pass over the grid, GetDigitallyFoldedVoxels()). */
+  itkSetMacro(CountDigitallyFoldedVoxels, bool);
+  itkGetConstMacro(CountDigitallyFoldedVoxels, bool);
+  itkBooleanMacro(CountDigitallyFoldedVoxels);
+  /** Voxels failing the strict test after the last Update(), if counted (else 0). */
+  itkGetConstMacro(DigitallyFoldedVoxels, SizeValueType);
   /** What the digital-diffeomorphism check did in the last Update(): halvings, steps it could not constrain. */
   const foldfree::DigitalDiffeomorphismStepStatistics &
   GetDigitalDiffeomorphismStatistics() const
@@ -211,7 +219,9 @@ private:
   typename ImageBase<ImageDimension>::ConstPointer m_ReferenceImage;
   bool m_UseReferenceImage{ false };
   double m_LandmarkMarginInVoxels{ 0.5 };
-  bool m_EnforceDigitalDiffeomorphism{ true };
+  bool m_EnforceDigitalDiffeomorphism{ false };
+  bool m_CountDigitallyFoldedVoxels{ false };
+  SizeValueType m_DigitallyFoldedVoxels{ 0 };
   foldfree::DigitalDiffeomorphismStepStatistics m_DigitalDiffeomorphismStatistics;
 
   typename TransformType::Pointer m_Transform;

@@ -6,7 +6,7 @@
 #include "ffDigitalDiffeomorphism.h"
 #include "ffInputError.h"
 
-#include "itkImageRegionIteratorWithIndex.h"
+#include "itkImageScanlineIterator.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkMath.h"
 #include "itkProgressTransformer.h"
@@ -169,16 +169,24 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
 {
   const RegionType region = output->GetBufferedRegion();
   PointMatrixType centres(static_cast<Eigen::Index>(region.GetNumberOfPixels()), ImageDimension);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, centres.rows(), 4096),
-                    [&](const tbb::blocked_range<Eigen::Index> & range)
+  // x = origin + Direction diag(spacing) index, as TransformIndexToPhysicalPoint, one first-axis row at a time.
+  const DirectionType direction = output->GetDirection();
+  const double firstSpacing = output->GetSpacing()[0];
+  const Eigen::Index rowLength = static_cast<Eigen::Index>(region.GetSize(0));
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, centres.rows() / rowLength, 64),
+                    [&](const tbb::blocked_range<Eigen::Index> & rows)
                     {
-                      PointType point;
-                      for (Eigen::Index offset = range.begin(); offset < range.end(); ++offset)
+                      PointType start;
+                      for (Eigen::Index row = rows.begin(); row < rows.end(); ++row)
                       {
-                        output->TransformIndexToPhysicalPoint(output->ComputeIndex(offset), point);
-                        for (unsigned int d = 0; d < ImageDimension; ++d)
+                        const Eigen::Index first = row * rowLength;
+                        output->TransformIndexToPhysicalPoint(output->ComputeIndex(first), start);
+                        for (Eigen::Index i = 0; i < rowLength; ++i)
                         {
-                          centres(offset, d) = point[d];
+                          for (unsigned int d = 0; d < ImageDimension; ++d)
+                          {
+                            centres(first + i, d) = start[d] + direction(d, 0) * firstSpacing * double(i);
+                          }
                         }
                       }
                     });
@@ -272,15 +280,18 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   };
 
   m_DigitalDiffeomorphismStatistics = {};
-  if (m_EnforceDigitalDiffeomorphism)
+  m_DigitallyFoldedVoxels = 0;
+  foldfree::SampleGrid<ImageDimension> grid;
   {
-    foldfree::SampleGrid<ImageDimension> grid;
     const RegionType region = output->GetBufferedRegion();
     for (unsigned int d = 0; d < ImageDimension; ++d)
     {
       grid.Size[d] = static_cast<Eigen::Index>(region.GetSize(d));
     }
     grid.OrientationSign = vnl_determinant(output->GetDirection().GetVnlMatrix().as_ref()) > 0.0 ? 1.0 : -1.0;
+  }
+  if (m_EnforceDigitalDiffeomorphism)
+  {
     auto digitalLimiter =
       foldfree::DigitalDiffeomorphismStepLimiter<ImageDimension>(grid, 1.0 / 64.0, &m_DigitalDiffeomorphismStatistics);
     const auto userLimiter = options.StepLimiter;
@@ -296,15 +307,21 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   this->UpdateProgress(0.0f);
   foldfree::DeformationResult<ImageDimension> result;
   {
-    const PointMatrixType samples = OutputVoxelCentres(output);
+    PointMatrixType samples = OutputVoxelCentres(output);
     try
     {
-      result = foldfree::DeformFoldoverFree<ImageDimension>(samples, fixed, moving, options);
+      // The voxel centres become the result's positions in place: one 24-byte-per-voxel array less at the peak.
+      result = foldfree::DeformFoldoverFree<ImageDimension>(std::move(samples), fixed, moving, options);
     }
     catch (const foldfree::InputError & error)
     {
       itkExceptionMacro(<< error.what());
     }
+  }
+  if (m_EnforceDigitalDiffeomorphism || m_CountDigitallyFoldedVoxels)
+  {
+    m_DigitallyFoldedVoxels =
+      SizeValueType(foldfree::CountDigitallyFoldedVoxels<ImageDimension>(grid, result.Positions));
   }
   m_Iterations = result.Iterations;
   m_Converged = result.Converged;
@@ -313,6 +330,7 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   m_Transform = TransformType::New();
   typename TransformType::OptionsType transformOptions = options;
   transformOptions.Observer = nullptr;
+  transformOptions.StepLimiter = m_Options.StepLimiter; // not the grid-bound digital check
   m_Transform->SetOptions(transformOptions);
   m_Transform->SetCompositeMap(std::move(result.Map));
   const auto solved = Clock::now();
@@ -346,40 +364,55 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   OutputImageType * output = this->GetOutput();
   DisplacementFieldType * field = this->GetDisplacementField();
   JacobianImageType * jacobian = this->GetJacobianDeterminantImage();
+  const InputImageType * moving = this->GetInput();
   using Accumulate = typename NumericTraits<OutputPixelType>::RealType;
-  ImageRegionIteratorWithIndex<OutputImageType> it(output, region);
-  PointType x;
+  // One scan line at a time: the three outputs share the grid, so their iterators advance together, and the voxel
+  // centre moves by the first index axis' physical step along a line.
+  ImageScanlineIterator<OutputImageType> it(output, region);
+  ImageScanlineIterator<DisplacementFieldType> fieldIt(field, region);
+  ImageScanlineIterator<JacobianImageType> jacobianIt(jacobian, region);
+  PointType lineStart;
+  typename InterpolatorType::ContinuousIndexType movingIndex;
   PointType mapped;
   typename DisplacementFieldType::PixelType displacement;
-  for (; !it.IsAtEnd(); ++it)
+  double step[ImageDimension];
+  for (unsigned int d = 0; d < ImageDimension; ++d)
   {
-    const IndexType & index = it.GetIndex();
-    const Eigen::Index offset = static_cast<Eigen::Index>(output->ComputeOffset(index));
-    output->TransformIndexToPhysicalPoint(index, x);
-    for (unsigned int d = 0; d < ImageDimension; ++d)
+    step[d] = output->GetDirection()(d, 0) * output->GetSpacing()[0];
+  }
+  for (; !it.IsAtEnd(); it.NextLine(), fieldIt.NextLine(), jacobianIt.NextLine())
+  {
+    const IndexType first = it.GetIndex();
+    output->TransformIndexToPhysicalPoint(first, lineStart);
+    Eigen::Index offset = static_cast<Eigen::Index>(output->ComputeOffset(first));
+    for (double i = 0.0; !it.IsAtEndOfLine(); ++it, ++fieldIt, ++jacobianIt, ++offset, i += 1.0)
     {
-      mapped[d] = positions(offset, d);
-      displacement[d] = static_cast<TFieldValueType>(positions(offset, d) - x[d]);
-    }
-    field->SetPixel(index, displacement);
-    jacobian->SetPixel(index, static_cast<TFieldValueType>(std::exp(logDet(offset))));
-    if (m_Interpolator->IsInsideBuffer(mapped))
-    {
-      const Accumulate value = static_cast<Accumulate>(m_Interpolator->Evaluate(mapped));
-      if constexpr (std::is_integral<OutputPixelType>::value)
+      for (unsigned int d = 0; d < ImageDimension; ++d)
       {
-        const Accumulate low = static_cast<Accumulate>(NumericTraits<OutputPixelType>::NonpositiveMin());
-        const Accumulate high = static_cast<Accumulate>(NumericTraits<OutputPixelType>::max());
-        it.Set(static_cast<OutputPixelType>(std::round(std::clamp(value, low, high))));
+        mapped[d] = positions(offset, d);
+        displacement[d] = static_cast<TFieldValueType>(positions(offset, d) - (lineStart[d] + step[d] * i));
+      }
+      fieldIt.Set(displacement);
+      jacobianIt.Set(static_cast<TFieldValueType>(std::exp(logDet(offset))));
+      moving->TransformPhysicalPointToContinuousIndex(mapped, movingIndex);
+      if (m_Interpolator->IsInsideBuffer(movingIndex))
+      {
+        const Accumulate value = static_cast<Accumulate>(m_Interpolator->EvaluateAtContinuousIndex(movingIndex));
+        if constexpr (std::is_integral<OutputPixelType>::value)
+        {
+          const Accumulate low = static_cast<Accumulate>(NumericTraits<OutputPixelType>::NonpositiveMin());
+          const Accumulate high = static_cast<Accumulate>(NumericTraits<OutputPixelType>::max());
+          it.Set(static_cast<OutputPixelType>(std::round(std::clamp(value, low, high))));
+        }
+        else
+        {
+          it.Set(static_cast<OutputPixelType>(value));
+        }
       }
       else
       {
-        it.Set(static_cast<OutputPixelType>(value));
+        it.Set(m_DefaultPixelValue);
       }
-    }
-    else
-    {
-      it.Set(m_DefaultPixelValue);
     }
   }
 }
@@ -404,6 +437,8 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   os << indent << "EnforceDigitalDiffeomorphism: " << (m_EnforceDigitalDiffeomorphism ? "On" : "Off") << " ("
      << m_DigitalDiffeomorphismStatistics.Halvings << " halvings, "
      << m_DigitalDiffeomorphismStatistics.UnconstrainedSteps << " unconstrained steps)" << std::endl;
+  os << indent << "CountDigitallyFoldedVoxels: " << (m_CountDigitallyFoldedVoxels ? "On" : "Off") << " ("
+     << m_DigitallyFoldedVoxels << " voxels)" << std::endl;
   os << indent << "Iterations: " << m_Iterations.size() << ", converged " << (m_Converged ? "yes" : "no")
      << ", residual " << m_Residual << std::endl;
   os << indent << "Jacobian determinant: min " << m_MinimumJacobianDeterminant << ", max "

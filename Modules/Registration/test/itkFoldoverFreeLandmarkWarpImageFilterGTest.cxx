@@ -71,6 +71,7 @@ protected:
     s_Filter->SetMovingImage(s_Moving);
     s_Filter->SetFixedLandmarks(s_Fixed);
     s_Filter->SetMovingLandmarks(s_Target);
+    s_Filter->CountDigitallyFoldedVoxelsOn();
     s_Filter->Update();
   }
 
@@ -188,12 +189,10 @@ TEST_F(Colin27Warp, FieldHasNoCentralDifferenceFoldsAndTheStrictTestMatchesTheRe
   EXPECT_GT(analysis->GetMinimumJacobianDeterminant(), 0.0);
   // The strict test on the default biharmonic kernel: the piecewise-linear map through the 1 mm voxels folds in
   // the sheared region between the swapping landmarks although the smooth map has det J > 0 at every voxel
-  // centre; the per-step check cannot prevent it (it stalls at the landmark voxel, the apex of phi = r's cusp)
-  // and the filter reports the count honestly. Measured: 133 of 7.1 M voxels. The smooth-kernel test below
-  // passes the strict test everywhere.
-  const auto & digital = s_Filter->GetDigitalDiffeomorphismStatistics();
-  EXPECT_EQ(Eigen::Index(analysis->GetDigitalDiffeomorphismFoldedVoxels()), digital.FoldedVoxels);
-  EXPECT_GT(digital.UnconstrainedSteps, 0u);
+  // centre (measured: 143 of 7.1 M voxels, all within 12 mm of the swapping pair). The filter's own count (Core,
+  // double positions) and the ITK analysis of the written float field agree. The smooth-kernel test below passes
+  // the strict test everywhere.
+  EXPECT_EQ(analysis->GetDigitalDiffeomorphismFoldedVoxels(), s_Filter->GetDigitallyFoldedVoxels());
   EXPECT_LT(analysis->GetDigitalDiffeomorphismFoldedVoxels(), 1000u);
 
   // Where the map is smooth (away from the biharmonic kernel's cusps at the landmarks), central differences of
@@ -365,9 +364,11 @@ TEST(Colin27SmoothKernelWarp, FieldPassesTheStrictDigitalDiffeomorphismTest)
   options.Kernel.Type = foldfree::KernelType::Gaussian;
   options.Kernel.Parameter = 30.0;
   filter->SetOptions(options);
+  filter->EnforceDigitalDiffeomorphismOn();
   filter->Update();
   ASSERT_TRUE(filter->GetConverged()) << filter->GetStopReason();
   EXPECT_EQ(filter->GetDigitalDiffeomorphismStatistics().UnconstrainedSteps, 0u);
+  EXPECT_EQ(filter->GetDigitallyFoldedVoxels(), 0u);
   auto analysis = AnalysisType::New();
   analysis->SetDisplacementField(filter->GetDisplacementField());
   analysis->Update();
