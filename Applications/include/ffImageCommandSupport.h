@@ -21,12 +21,14 @@ struct ImageInformation
   int ComponentType{ 0 };
   std::string ComponentTypeName;
   unsigned int Components{ 1 };
+  /** An RGB or RGBA image, read as its luminance. */
+  bool Colour{ false };
   /** The grid (3-D; a 2-D image has z origin 0, z spacing 1 and an identity third row/column). */
   ImageGeometry Geometry;
 };
 
 /** Reads the header of `path`. Throws InputError naming `option` and `path` if the file is missing, has no ITK
- * image IO that can read it, or is not a 2-D or 3-D scalar image. */
+ * image IO that can read it, or is not a 2-D or 3-D scalar (or RGB/RGBA) image. */
 ImageInformation
 ReadImageInformation(const std::string & path, const std::string & option);
 

@@ -56,7 +56,12 @@ ReadImageInformation(const std::string & path, const std::string & option)
     throw InputError(option + " '" + path + "': a " + std::to_string(information.Dimension) +
                      "-D image; 2-D and 3-D images are supported");
   }
-  if (information.Components != 1)
+  // Colour images (a PNG slice with a palette, an RGB photograph) are read as their luminance, as ITK's reader
+  // converts them for a scalar image type.
+  const auto pixelType = io->GetPixelType();
+  information.Colour =
+    information.Components > 1 && (pixelType == itk::IOPixelEnum::RGB || pixelType == itk::IOPixelEnum::RGBA);
+  if (information.Components != 1 && !information.Colour)
   {
     throw InputError(option + " '" + path + "': has " + std::to_string(information.Components) +
                      " components per pixel; a scalar image is expected");

@@ -303,7 +303,8 @@ RunWarp(const WarpSettings & settings,
   staged.Commit();
 
   out << "foldfree warp: " << fixed.size() << " landmark pairs, " << voxels << " voxels, kernel "
-      << options.Kernel.Describe() << "\n"
+      << options.Kernel.Describe() << (movingInformation.Colour ? " (colour image warped as its luminance)" : "")
+      << "\n"
       << (filter->GetConverged() ? "converged" : "NOT converged") << " after " << filter->GetIterations().size()
       << " iterations (" << filter->GetStopReason() << "); max landmark residual " << std::setprecision(3)
       << largestResidual << " mm (tolerance " << tolerance << " mm)\n"

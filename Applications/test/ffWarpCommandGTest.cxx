@@ -11,6 +11,7 @@
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
+#include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
 
 #include <gtest/gtest.h>
@@ -322,4 +323,69 @@ TEST(WarpCommand, BadInputFailsWithAMessageAndNoOutput)
     { "--moving", moving, "--output", output, "--landmarks", coincident, "--fixed-landmarks", path("fixed.fcsv") });
   EXPECT_EQ(both.Code, foldfree::ExitUsage) << both.Err;
   EXPECT_FALSE(fs::exists(output));
+}
+
+// A 2-D image: ITK's brain slice (a palette PNG from insighttoolkit5-examples, warped as its luminance) with a
+// 2-D landmark pair CSV, B-spline interpolation, every output in 2-D.
+TEST(WarpCommand, TwoDimensionalSliceWithBSplineInterpolation)
+{
+  const std::string slice = foldfree::testing::PackageFile("insighttoolkit5-examples", "BrainProtonDensitySlice.png");
+  ASSERT_FALSE(slice.empty()) << "install insighttoolkit5-examples";
+  const auto directory = foldfree::testing::TestOutputDirectory("WarpCommand.Slice2D");
+  const auto path = [&directory](const char * name) { return (directory / name).string(); };
+  std::ofstream(path("pairs.csv")) << "fixed_x,fixed_y,moving_x,moving_y,label\n"
+                                      "80,100,100,100,swap-a\n100,100,80,100,swap-b\n"
+                                      "20,20,20,20,a\n160,20,160,20,b\n20,200,20,200,c\n160,200,160,200,d\n";
+  const CommandRun run = RunWarp({ "--moving",
+                                   slice,
+                                   "--landmarks",
+                                   path("pairs.csv"),
+                                   "--output",
+                                   path("warped.png"),
+                                   "--displacement-field",
+                                   path("field.nii.gz"),
+                                   "--jacobian",
+                                   path("jacobian.mha"),
+                                   "--interpolation",
+                                   "bspline",
+                                   "--report",
+                                   path("report.json"),
+                                   "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  EXPECT_NE(run.Out.find("luminance"), std::string::npos) << run.Out;
+  std::ifstream reportFile(path("report.json"));
+  const nlohmann::json report = nlohmann::json::parse(reportFile);
+  EXPECT_EQ(report.at("dimension").get<int>(), 2);
+  EXPECT_EQ(report.at("voxels").get<int>(), 181 * 217);
+  EXPECT_TRUE(report.at("converged").get<bool>());
+  EXPECT_EQ(report.at("folded_voxels").get<int>(), 0);
+  EXPECT_GT(report.at("min_det_j").get<double>(), 0.0);
+  EXPECT_LT(report.at("max_landmark_residual_mm").get<double>(), 1e-3);
+
+  using SliceType = itk::Image<unsigned char, 2>;
+  auto reader = itk::ImageFileReader<SliceType>::New();
+  reader->SetFileName(path("warped.png"));
+  reader->Update();
+  EXPECT_EQ(reader->GetOutput()->GetLargestPossibleRegion().GetSize()[0], 181u);
+  using JacobianType = itk::Image<float, 2>;
+  auto jacobian = itk::ImageFileReader<JacobianType>::New();
+  jacobian->SetFileName(path("jacobian.mha"));
+  jacobian->Update();
+  float smallest = 1.0f;
+  for (itk::ImageRegionConstIterator<JacobianType> it(jacobian->GetOutput(),
+                                                      jacobian->GetOutput()->GetLargestPossibleRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    smallest = std::min(smallest, it.Get());
+  }
+  EXPECT_GT(smallest, 0.0f);
+  // The swap moves the material at (80, 100) to (100, 100): output(80, 100) = moving(T(80, 100)) = moving(100, 100).
+  auto original = itk::ImageFileReader<SliceType>::New();
+  original->SetFileName(slice);
+  original->Update();
+  SliceType::IndexType at80 = { { 80, 100 } };
+  SliceType::IndexType at100 = { { 100, 100 } };
+  EXPECT_NEAR(reader->GetOutput()->GetPixel(at80), original->GetOutput()->GetPixel(at100), 1);
+  EXPECT_NEAR(reader->GetOutput()->GetPixel(at100), original->GetOutput()->GetPixel(at80), 1);
 }

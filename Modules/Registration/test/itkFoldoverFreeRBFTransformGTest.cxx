@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 #include <sstream>
@@ -253,8 +254,15 @@ TEST(FoldoverFreeLandmarkWarpImageFilter, FieldEqualsTransformAndReappliesThroug
   filter->SetMovingLandmarks(moving);
   filter->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<ImageType, double>::New());
   filter->SetDefaultPixelValue(-1.0f);
+  std::vector<float> progress;
+  filter->AddObserver(itk::ProgressEvent(),
+                      [&progress, &filter](const itk::EventObject &) { progress.push_back(filter->GetProgress()); });
   filter->Update();
   ASSERT_TRUE(filter->GetConverged());
+  // ITK progress events: several, never decreasing, ending at 1.
+  ASSERT_GT(progress.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  EXPECT_FLOAT_EQ(progress.back(), 1.0f);
   EXPECT_EQ(filter->GetFoldedVoxels(), 0u);
   EXPECT_GT(filter->GetMinimumJacobianDeterminant(), 0.0);
 
