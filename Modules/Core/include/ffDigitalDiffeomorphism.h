@@ -50,11 +50,10 @@ struct DigitalDiffeomorphismStepStatistics
 /** A FoldoverFreeDeformationOptions::StepLimiter that halves the proposed step until it folds no voxel of `grid`
  * that was not folded before, so that the piecewise-linear map through the output voxels (what a displacement
  * field file holds) stays a digital diffeomorphism, not only the smooth map at the voxel centres (which the step
- * length of Eq. 4.15 guarantees). The continuous bound does not cover the secant stencils: a cell that the
- * iteration has already squeezed into a needle (seen next to landmarks that move against their surroundings with
- * the biharmonic kernel's cone) can flip for every step however short. When halving reaches `smallestFraction` of the
- * proposed step, the limiter takes the proposed step (det J > 0 at the centres still holds) and counts it in
- * `statistics`. */
+ * length of Eq. 4.15 guarantees). The continuous bound does not cover the secant stencils: a cell can flip for
+ * every step however short (seen on Colin27 at a landmark voxel with the biharmonic kernel, when two landmarks
+ * swap). When halving reaches `smallestFraction` of the proposed step, the limiter takes the proposed step
+ * (det J > 0 at the centres still holds) and counts it in `statistics`. */
 template <unsigned int VDimension>
 std::function<double(double, const PointMatrixRef &, const PointMatrixRef &)>
 DigitalDiffeomorphismStepLimiter(const SampleGrid<VDimension> & grid,

@@ -251,9 +251,9 @@ DigitalDiffeomorphismStepLimiter(const SampleGrid<VDimension> & grid,
         ++statistics->Halvings;
       }
     }
-    // No step of at least smallestFraction keeps the grid as it is (seen on Colin27 with the biharmonic kernel, whose
-    // cone at a moving landmark drags its voxel against the neighbours until a cell is a needle): take the step the
-    // smooth bound allows, so that the iteration still converges with det J > 0 at every voxel centre, and count it.
+    // No step of at least smallestFraction keeps the grid as it is (seen on Colin27 at a landmark voxel with the
+    // biharmonic kernel, when two landmarks swap): take the step the smooth bound allows, so that the iteration
+    // still converges with det J > 0 at every voxel centre, and count it.
     *currentFolds = CountDigitallyFoldedVoxels<VDimension>(grid, positions, &displacement, proposed);
     if (statistics)
     {
