@@ -4,6 +4,7 @@
 // outputs, path checks. ITK templates for reading and writing are in ffImageIO.h.
 #include "ffLandmarkFileIO.h"
 
+#include <chrono>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -31,6 +32,13 @@ struct ImageInformation
  * image IO that can read it, or is not a 2-D or 3-D scalar (or RGB/RGBA) image. */
 ImageInformation
 ReadImageInformation(const std::string & path, const std::string & option);
+
+/** Wall-clock seconds since `start` (the timings of the reports). */
+inline double
+SecondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 /** Runs a subcommand's work: its InputError, itk::ExceptionObject or other exception becomes one line
  * "foldfree <command>: message" on `err` and ExitFailure. */

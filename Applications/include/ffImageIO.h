@@ -4,12 +4,14 @@
 // outputs go to staged paths (ffCommand.h StagedOutputs).
 #include "ffCompositeMap.h"
 #include "ffImageCommandSupport.h"
+#include "ffImageVoxelCentres.h"
 #include "ffInputError.h"
 
 #include "itkCommand.h"
 #include "itkImage.h"
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
+#include "itkImageIOBase.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkVector.h"
@@ -30,6 +32,11 @@ ITKErrorMessage(const itk::ExceptionObject & error)
   const auto end = description.find("): ", prefix == std::string::npos ? 0 : prefix);
   return prefix != std::string::npos && end != std::string::npos ? description.substr(end + 3) : description;
 }
+
+/** Opens `path` with the ITK image IO that recognises it and reads its header. Throws InputError naming `option` and
+ * `path` if the file is missing, no IO reads it, or its header is unreadable. */
+itk::ImageIOBase::Pointer
+ReadImageHeader(const std::string & path, const std::string & option);
 
 template <typename TImage>
 typename TImage::Pointer
@@ -141,30 +148,22 @@ InverseDisplacementField(const CompositeMap<VDimension> & map,
                          Eigen::Index & failures)
 {
   using FieldType = itk::Image<itk::Vector<float, VDimension>, VDimension>;
-  const auto region = grid->GetLargestPossibleRegion();
-  PointMatrix<VDimension> points(static_cast<Eigen::Index>(region.GetNumberOfPixels()), VDimension);
-  typename TGridImage::PointType point;
-  for (Eigen::Index offset = 0; offset < points.rows(); ++offset)
-  {
-    grid->TransformIndexToPhysicalPoint(grid->ComputeIndex(offset), point);
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      points(offset, d) = point[d];
-    }
-  }
+  const PointMatrix<VDimension> points = ImageVoxelCentres<VDimension>(grid);
   const PointMatrix<VDimension> preimages = map.InverseTransformPoints(points, tolerance, &failures);
   auto field = FieldType::New();
   field->CopyInformation(grid);
-  field->SetRegions(region);
+  field->SetRegions(grid->GetBufferedRegion());
   field->Allocate();
-  typename FieldType::PixelType value;
-  for (Eigen::Index offset = 0; offset < points.rows(); ++offset)
+  // Buffer order is the rows' order.
+  Eigen::Index row = 0;
+  for (itk::ImageRegionIterator<FieldType> it(field, field->GetBufferedRegion()); !it.IsAtEnd(); ++it, ++row)
   {
+    typename FieldType::PixelType value;
     for (unsigned int d = 0; d < VDimension; ++d)
     {
-      value[d] = static_cast<float>(preimages(offset, d) - points(offset, d));
+      value[d] = static_cast<float>(preimages(row, d) - points(row, d));
     }
-    field->SetPixel(field->ComputeIndex(offset), value);
+    it.Set(value);
   }
   return field;
 }

@@ -6,6 +6,7 @@
 #include "ffInputError.h"
 #include "ffLandmarkPairTable.h"
 #include "ffOneShotDeformation.h"
+#include "ffRegularGrid.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -49,22 +50,7 @@ GridAroundLandmarks(const LandmarkPairTable & table, double margin, int perAxis,
   const Eigen::RowVectorXd lower = all.colwise().minCoeff().array() - margin;
   const Eigen::RowVectorXd upper = all.colwise().maxCoeff().array() + margin;
   spacing = ((upper - lower) / (perAxis - 1)).maxCoeff();
-  Eigen::Index count = 1;
-  for (unsigned int d = 0; d < VDimension; ++d)
-  {
-    count *= perAxis;
-  }
-  PointMatrix<VDimension> grid(count, VDimension);
-  for (Eigen::Index k = 0; k < count; ++k)
-  {
-    Eigen::Index rest = k;
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      grid(k, d) = lower(d) + (upper(d) - lower(d)) * static_cast<double>(rest % perAxis) / (perAxis - 1);
-      rest /= perAxis;
-    }
-  }
-  return grid;
+  return RegularGrid<VDimension>(lower.transpose(), upper.transpose(), perAxis);
 }
 
 template <unsigned int VDimension>

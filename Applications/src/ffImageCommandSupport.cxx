@@ -16,8 +16,8 @@
 namespace foldfree
 {
 
-ImageInformation
-ReadImageInformation(const std::string & path, const std::string & option)
+itk::ImageIOBase::Pointer
+ReadImageHeader(const std::string & path, const std::string & option)
 {
   if (!std::filesystem::is_regular_file(path))
   {
@@ -40,6 +40,13 @@ ReadImageInformation(const std::string & path, const std::string & option)
   {
     throw InputError(option + " '" + path + "': cannot read the image header: " + error.GetDescription());
   }
+  return io;
+}
+
+ImageInformation
+ReadImageInformation(const std::string & path, const std::string & option)
+{
+  const itk::ImageIOBase::Pointer io = ReadImageHeader(path, option);
   ImageInformation information;
   information.Path = path;
   information.Dimension = io->GetNumberOfDimensions();

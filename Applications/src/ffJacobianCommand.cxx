@@ -39,12 +39,6 @@ struct JacobianSettings
 
 using Clock = std::chrono::steady_clock;
 
-double
-SecondsSince(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 /** What the field file holds, from its header. */
 struct FieldInformation
 {
@@ -59,27 +53,7 @@ struct FieldInformation
 FieldInformation
 ReadFieldInformation(const std::string & path)
 {
-  if (!std::filesystem::is_regular_file(path))
-  {
-    throw InputError("--field '" + path + "': no such file");
-  }
-  itk::ImageIOBase::Pointer io =
-    itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
-  if (!io)
-  {
-    throw InputError("--field '" + path +
-                     "': no ITK image reader recognises this file (NIfTI .nii/.nii.gz, MetaImage .mha/.mhd, NRRD "
-                     ".nrrd/.nhdr are supported)");
-  }
-  io->SetFileName(path);
-  try
-  {
-    io->ReadImageInformation();
-  }
-  catch (const itk::ExceptionObject & error)
-  {
-    throw InputError("--field '" + path + "': cannot read the image header: " + error.GetDescription());
-  }
+  const itk::ImageIOBase::Pointer io = ReadImageHeader(path, "--field");
   // NIfTI's displacement-vector intent (1006) holds RAS vectors, which ITK 5.2 reads as a scalar image; refuse it
   // rather than analyse the wrong numbers.
   std::string intent;

@@ -57,12 +57,6 @@ struct WarpSettings
 
 using Clock = std::chrono::steady_clock;
 
-double
-SecondsSince(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 template <unsigned int VDimension>
 std::vector<itk::Point<double, VDimension>>
 ToITKPoints(const Eigen::MatrixXd & points, const std::string & what)
@@ -193,9 +187,8 @@ RunWarp(const WarpSettings & settings,
   progress.reset();
 
   const auto * transform = filter->GetTransform();
-  const double tolerance = options.Tolerance > 0.0 ? options.Tolerance
-                                                   : 1e-3 * *std::min_element(filter->GetOutput()->GetSpacing().Begin(),
-                                                                              filter->GetOutput()->GetSpacing().End());
+  // The tolerance the filter solved with (its default is 1e-3 of the smallest output spacing).
+  const double tolerance = transform->GetOptions().Tolerance;
   // Residuals from the map itself at the landmarks: sampling the field would be off where it bends (DESIGN.md).
   nlohmann::json residuals = nlohmann::json::array();
   double largestResidual = 0.0;

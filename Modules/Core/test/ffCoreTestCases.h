@@ -4,6 +4,7 @@
 // (60 landmarks uniform in a cube of side 80, displacements uniform in +-10 per axis), and the swap case.
 
 #include "ffPointMatrix.h"
+#include "ffRegularGrid.h"
 #include "ffRadialKernel.h"
 
 #include <random>
@@ -17,23 +18,8 @@ template <unsigned int VDimension>
 PointMatrix<VDimension>
 RegularGrid(double low, double high, int perAxis)
 {
-  Eigen::Index count = 1;
-  for (unsigned int d = 0; d < VDimension; ++d)
-  {
-    count *= perAxis;
-  }
-  PointMatrix<VDimension> grid(count, VDimension);
-  const double step = (high - low) / (perAxis - 1);
-  for (Eigen::Index k = 0; k < count; ++k)
-  {
-    Eigen::Index rest = k;
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      grid(k, d) = low + step * static_cast<double>(rest % perAxis);
-      rest /= perAxis;
-    }
-  }
-  return grid;
+  return foldfree::RegularGrid<VDimension>(
+    VectorType<VDimension>::Constant(low), VectorType<VDimension>::Constant(high), perAxis);
 }
 
 template <unsigned int VDimension>

@@ -199,8 +199,6 @@ protected:
 private:
   using PointMatrixType = foldfree::PointMatrix<ImageDimension>;
 
-  PointMatrixType
-  OutputVoxelCentres(const OutputImageType * output) const;
   void
   CheckLandmarks(const OutputImageType * output) const;
   void

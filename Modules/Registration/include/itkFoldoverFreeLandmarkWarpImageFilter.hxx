@@ -4,15 +4,13 @@
 #include "itkFoldoverFreeLandmarkWarpImageFilter.h"
 
 #include "ffDigitalDiffeomorphism.h"
+#include "ffImageVoxelCentres.h"
 #include "ffInputError.h"
 
 #include "itkImageScanlineIterator.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkMath.h"
 #include "itkProgressTransformer.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -163,37 +161,6 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
 }
 
 template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
-auto
-FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::OutputVoxelCentres(
-  const OutputImageType * output) const -> PointMatrixType
-{
-  const RegionType region = output->GetBufferedRegion();
-  PointMatrixType centres(static_cast<Eigen::Index>(region.GetNumberOfPixels()), ImageDimension);
-  // x = origin + Direction diag(spacing) index, as TransformIndexToPhysicalPoint, one first-axis row at a time.
-  const DirectionType direction = output->GetDirection();
-  const double firstSpacing = output->GetSpacing()[0];
-  const Eigen::Index rowLength = static_cast<Eigen::Index>(region.GetSize(0));
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, centres.rows() / rowLength, 64),
-                    [&](const tbb::blocked_range<Eigen::Index> & rows)
-                    {
-                      PointType start;
-                      for (Eigen::Index row = rows.begin(); row < rows.end(); ++row)
-                      {
-                        const Eigen::Index first = row * rowLength;
-                        output->TransformIndexToPhysicalPoint(output->ComputeIndex(first), start);
-                        for (Eigen::Index i = 0; i < rowLength; ++i)
-                        {
-                          for (unsigned int d = 0; d < ImageDimension; ++d)
-                          {
-                            centres(first + i, d) = start[d] + direction(d, 0) * firstSpacing * double(i);
-                          }
-                        }
-                      }
-                    });
-  return centres;
-}
-
-template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
 void
 FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::CheckLandmarks(
   const OutputImageType * output) const
@@ -307,7 +274,7 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   this->UpdateProgress(0.0f);
   foldfree::DeformationResult<ImageDimension> result;
   {
-    PointMatrixType samples = OutputVoxelCentres(output);
+    PointMatrixType samples = foldfree::ImageVoxelCentres<ImageDimension>(output);
     try
     {
       // The voxel centres become the result's positions in place: one 24-byte-per-voxel array less at the peak.

@@ -4,6 +4,7 @@
 #include "itkFoldoverFreeRBFTransform.h"
 
 #include "ffInputError.h"
+#include "ffRegularGrid.h"
 
 #include <cmath>
 
@@ -91,23 +92,7 @@ FoldoverFreeRBFTransform<TParametersValueType, NDimensions>::ComputeTransform()
     const foldfree::VectorType<NDimensions> low = source.colwise().minCoeff().transpose();
     const foldfree::VectorType<NDimensions> high = source.colwise().maxCoeff().transpose();
     const foldfree::VectorType<NDimensions> margin = 0.25 * (high - low);
-    const foldfree::VectorType<NDimensions> first = low - margin;
-    const foldfree::VectorType<NDimensions> step = (high + margin - first) / double(perAxis - 1);
-    Eigen::Index count = 1;
-    for (unsigned int d = 0; d < NDimensions; ++d)
-    {
-      count *= perAxis;
-    }
-    samples.resize(count, NDimensions);
-    for (Eigen::Index i = 0; i < count; ++i)
-    {
-      Eigen::Index rest = i;
-      for (unsigned int d = 0; d < NDimensions; ++d)
-      {
-        samples(i, d) = first(d) + step(d) * double(rest % perAxis);
-        rest /= perAxis;
-      }
-    }
+    samples = foldfree::RegularGrid<NDimensions>(low - margin, high + margin, perAxis);
   }
   try
   {

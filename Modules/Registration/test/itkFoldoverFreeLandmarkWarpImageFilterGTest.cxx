@@ -3,6 +3,7 @@
 #include "itkDisplacementFieldJacobianAnalysis.h"
 #include "itkFoldoverFreeLandmarkWarpImageFilter.h"
 
+#include "ffImageVoxelCentres.h"
 #include "ffLandmarkFileIO.h"
 #include "ffTestingHelpers.h"
 
@@ -275,17 +276,7 @@ TEST_F(Colin27Warp, ITKsJacobianFilterIgnoresTheImageDirection)
 TEST_F(Colin27Warp, InverseMapsEveryVoxelCentreAndLandmarkBack)
 {
   const auto & map = s_Filter->GetTransform()->GetCompositeMap();
-  const auto region = s_Moving->GetLargestPossibleRegion();
-  foldfree::PointMatrix<Dimension> centres(static_cast<Eigen::Index>(region.GetNumberOfPixels()), Dimension);
-  PointType x;
-  for (Eigen::Index offset = 0; offset < centres.rows(); ++offset)
-  {
-    s_Moving->TransformIndexToPhysicalPoint(s_Moving->ComputeIndex(offset), x);
-    for (unsigned int d = 0; d < Dimension; ++d)
-    {
-      centres(offset, d) = x[d];
-    }
-  }
+  const foldfree::PointMatrix<Dimension> centres = foldfree::ImageVoxelCentres<Dimension>(s_Moving.GetPointer());
   const foldfree::PointMatrix<Dimension> images = map.TransformPoints(centres);
   Eigen::Index failures = -1;
   const foldfree::PointMatrix<Dimension> back = map.InverseTransformPoints(images, 1e-10, &failures);
