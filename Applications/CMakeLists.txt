@@ -16,6 +16,12 @@ if(FOLDFREE_MODULE_Registration)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Registration)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_REGISTRATION)
 endif()
+# tetwarp needs TetMesh (TetGen, VTK, and ITK for the mesh filter).
+if(FOLDFREE_MODULE_TetMesh)
+  target_sources(FoldFreeApplications PRIVATE src/ffTetWarpCommand.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::TetMeshITK)
+  target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_TETMESH)
+endif()
 string(REPLACE ";" " " foldfreeModuleList "${FOLDFREE_ENABLED_MODULES}")
 target_compile_definitions(FoldFreeApplications PRIVATE
   FOLDFREE_VERSION="${PROJECT_VERSION}"

@@ -7,6 +7,9 @@
 #  include "ffTransformPointsCommand.h"
 #  include "ffWarpCommand.h"
 #endif
+#ifdef FOLDFREE_HAS_TETMESH
+#  include "ffTetWarpCommand.h"
+#endif
 
 #include <cstring>
 #include <iostream>
@@ -27,6 +30,9 @@ constexpr Subcommand Subcommands[] = {
   { "warp", foldfree::RunWarpCommand, "warp an image onto landmarks without folding (det J > 0 at every voxel)" },
   { "transform-points", foldfree::RunTransformPointsCommand, "map points through a saved transform or its inverse" },
   { "jacobian", foldfree::RunJacobianCommand, "det J, folded voxels and SDlogJ of any displacement field" },
+#endif
+#ifdef FOLDFREE_HAS_TETMESH
+  { "tetwarp", foldfree::RunTetWarpCommand, "tetrahedralize (TetGen) and deform a tet mesh without inverting a tet" },
 #endif
   { "demo", foldfree::RunDemoCommand, "deform a regular grid with a landmark set and report det J (Core demo)" },
 };

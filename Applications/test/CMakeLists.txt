@@ -10,6 +10,11 @@ if(FOLDFREE_MODULE_Registration)
     SOURCES ffTransformPointsCommandGTest.cxx ffJacobianCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 endif()
+if(FOLDFREE_MODULE_TetMesh)
+  foldfree_add_gtest_driver(Applications NAME TetWarp
+    SOURCES ffTetWarpCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+endif()
 
 # The installed command end to end, as the README runs it.
 add_test(NAME foldfree.Version COMMAND foldfree --version)

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -57,6 +58,30 @@ PackageFile(const std::string & package, const std::string & fileName)
     }
   }
   return found;
+}
+
+/** The Debian package whose data.tar.gz holds CGAL's real meshes (femur.off, hand.off, ...). */
+inline const char * const CGALDataPackage = "libcgal-demo";
+
+/** Extracts data/meshes/<meshName> from libcgal-demo's data.tar.gz into a fresh output folder `folder` (one per
+ * test: CTest may run tests in parallel) and returns its path, or "" when the package or the file is missing. */
+inline std::string
+ExtractCGALMesh(const std::string & meshName, const std::string & folder)
+{
+  const std::string archive = PackageFile(CGALDataPackage, "data.tar.gz");
+  if (archive.empty())
+  {
+    return {};
+  }
+  const std::filesystem::path directory = TestOutputDirectory(folder);
+  const std::string command =
+    "tar -xzf '" + archive + "' -C '" + directory.string() + "' data/meshes/" + meshName + " 2>/dev/null";
+  if (std::system(command.c_str()) != 0)
+  {
+    return {};
+  }
+  const std::filesystem::path path = directory / "data" / "meshes" / meshName;
+  return std::filesystem::is_regular_file(path) ? path.string() : std::string();
 }
 
 /** Whole contents of a text file. */

@@ -4,6 +4,7 @@
 #include "ffPointMatrix.h"
 #include "ffRadialKernel.h"
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -123,6 +124,19 @@ public:
 private:
   FoldoverFreeDeformationOptions m_Options;
 };
+
+/** Progress of a solve in [0, 1], for progress events: the residual falls from `initial` towards `tolerance`,
+ * counted on a log scale, since the late steps (delta = 1 or close) remove most of what is left. */
+inline double
+ResidualProgress(double initial, double residual, double tolerance)
+{
+  if (!(initial > tolerance) || !(residual > tolerance))
+  {
+    return 1.0;
+  }
+  const double fraction = std::log(initial / residual) / std::log(initial / tolerance);
+  return fraction < 0.0 ? 0.0 : (fraction > 1.0 ? 1.0 : fraction);
+}
 
 /** One-shot form of FoldoverFreeDeformation::Solve. */
 template <unsigned int VDimension>

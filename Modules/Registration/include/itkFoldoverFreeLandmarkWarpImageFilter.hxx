@@ -238,12 +238,7 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
     {
       userObserver(record);
     }
-    double fraction = 1.0;
-    if (initialResidual > tolerance && record.Residual > tolerance)
-    {
-      fraction = std::log(initialResidual / record.Residual) / std::log(initialResidual / tolerance);
-    }
-    this->UpdateProgress(solveShare * float(std::clamp(fraction, 0.0, 1.0)));
+    this->UpdateProgress(solveShare * float(foldfree::ResidualProgress(initialResidual, record.Residual, tolerance)));
   };
 
   m_DigitalDiffeomorphismStatistics = {};

@@ -1,6 +1,7 @@
 #include "ffLandmarkFileIO.h"
 #include "ffInputError.h"
 
+#include "ffInputErrorExpectations.h"
 #include "ffTestingHelpers.h"
 
 #include <gtest/gtest.h>
@@ -19,36 +20,8 @@ using foldfree::CoordinateSystem;
 using foldfree::ImageGeometry;
 using foldfree::LandmarkSet;
 
-std::string
-WriteFile(const std::filesystem::path & path, const std::string & text)
-{
-  std::ofstream(path, std::ios::binary) << text;
-  return path.string();
-}
-
-/** The InputError message of `action`, after checking that it begins with `path` and holds every `expected`. */
-std::string
-ExpectInputError(const std::function<void()> & action,
-                 const std::string & path,
-                 const std::vector<std::string> & expected = {})
-{
-  try
-  {
-    action();
-  }
-  catch (const foldfree::InputError & error)
-  {
-    const std::string message = error.what();
-    EXPECT_EQ(message.rfind(path, 0), 0u) << "message does not begin with the path: " << message;
-    for (const std::string & part : expected)
-    {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' missing from: " << message;
-    }
-    return message;
-  }
-  ADD_FAILURE() << "expected InputError for " << path;
-  return {};
-}
+using foldfree::testing::ExpectInputError;
+using foldfree::testing::WriteFile;
 
 std::string
 ExpectReadError(const std::string & path, const std::vector<std::string> & expected = {})

@@ -1,0 +1,636 @@
+// foldfree tetwarp: TetGen tetrahedralization and foldover-free landmark deformation of a tetrahedral mesh.
+#include "ffTetWarpCommand.h"
+#include "ffCommand.h"
+#include "ffCommandLine.h"
+#include "ffImageCommandSupport.h"
+#include "ffImageIO.h"
+#include "ffInputError.h"
+#include "ffSurfaceChecks.h"
+#include "ffSurfaceIO.h"
+#include "ffTetrahedralMeshIO.h"
+#include "ffTetrahedralize.h"
+#include "ffVersion.h"
+#include "ffVolumeSurface.h"
+
+#include "itkFoldoverFreeLandmarkWarpMeshFilter.h"
+#include "itkMesh.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+namespace foldfree
+{
+namespace
+{
+struct TetWarpSettings
+{
+  std::vector<std::string> Meshes;
+  std::string LabelImage;
+  double Label{ 1.0 };
+  unsigned int SmoothIterations{ 0 };
+  std::string MeshCoordinates{ "LPS" };
+  std::string Landmarks;
+  std::string SourceLandmarks;
+  std::string TargetLandmarks;
+  std::string Output;
+  std::string Surfaces;
+  std::string Tetrahedralization;
+  std::string OneShotOutput;
+  std::string Report;
+  // The thin-plate spline, not warp's biharmonic: see itk::FoldoverFreeLandmarkWarpMeshFilter.
+  std::string Kernel{ "tps" };
+  double Tolerance{ 0.0 };
+  double SafetyFactor{ 0.9 };
+  unsigned int MaximumIterations{ 100 };
+  bool NoReroute{ false };
+  double RadiusEdgeRatio{ 1.5 };
+  double MaximumVolume{ 0.0 };
+  double MinimumDihedralAngle{ 0.0 };
+  std::string Domain{ "winding" };
+  bool CompareOneShot{ false };
+  unsigned int Threads{ 0 };
+  bool Force{ false };
+  bool Quiet{ false };
+};
+
+using Clock = std::chrono::steady_clock;
+// itk::Mesh with the region of each tetrahedron as cell data: what the ITK filter warps.
+using ITKTetrahedralMeshType = itk::Mesh<double, 3>;
+
+// RAS <-> LPS: x and y change sign (an involution with determinant +1, so orientation is kept).
+void
+FlipRAS(PointMatrix<3> & points)
+{
+  points.col(0) *= -1.0;
+  points.col(1) *= -1.0;
+}
+
+DomainRule
+ParseDomain(const std::string & text)
+{
+  if (text == "winding")
+  {
+    return DomainRule::Winding;
+  }
+  if (text == "even-odd")
+  {
+    return DomainRule::EvenOdd;
+  }
+  return DomainRule::Filled;
+}
+
+/** The mesh to deform and where it came from. */
+struct InputMesh
+{
+  TetrahedralMesh Mesh;
+  bool Tetrahedralized{ false };
+  TetrahedralizationReport TetGen;
+  std::string Description;
+};
+
+InputMesh
+ReadInputMesh(const TetWarpSettings & settings, std::ostream & out)
+{
+  InputMesh input;
+  const bool ras = settings.MeshCoordinates == "RAS";
+  if (settings.Meshes.size() == 1 && IsTetrahedralMeshFile(settings.Meshes.front()))
+  {
+    input.Mesh = ReadTetrahedralMesh(settings.Meshes.front());
+    if (ras)
+    {
+      FlipRAS(input.Mesh.Vertices);
+    }
+    input.Description = "tetrahedral mesh '" + settings.Meshes.front() + "'";
+    return input;
+  }
+  std::vector<TriangleSurface> surfaces;
+  std::string source;
+  if (!settings.LabelImage.empty())
+  {
+    using ImageType = itk::Image<float, 3>;
+    const ImageInformation information = ReadImageInformation(settings.LabelImage, "--label-image");
+    if (information.Dimension != 3)
+    {
+      throw InputError("--label-image '" + settings.LabelImage + "' is " + std::to_string(information.Dimension) +
+                       "-D; a label map for a tetrahedral mesh must be 3-D");
+    }
+    const ImageType::Pointer image = ReadImage<ImageType>(settings.LabelImage, "--label-image");
+    ScalarVolume volume;
+    const auto region = image->GetLargestPossibleRegion();
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      volume.Size[d] = static_cast<int>(region.GetSize(d));
+      volume.Spacing(d) = image->GetSpacing()[d];
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        volume.Direction(d, c) = image->GetDirection()(d, c);
+      }
+    }
+    // Physical position of the first voxel of the buffer (its index need not be 0).
+    ImageType::PointType first;
+    image->TransformIndexToPhysicalPoint(region.GetIndex(), first);
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      volume.Origin(d) = first[d];
+    }
+    volume.Values.assign(image->GetBufferPointer(), image->GetBufferPointer() + region.GetNumberOfPixels());
+    std::ostringstream description;
+    description << "--label-image '" << settings.LabelImage << "' label " << settings.Label;
+    source = description.str();
+    try
+    {
+      TriangleSurface surface = ExtractLabelSurface(volume, settings.Label);
+      if (settings.SmoothIterations > 0)
+      {
+        surface = SmoothSurface(surface, static_cast<int>(settings.SmoothIterations));
+      }
+      surfaces.push_back(std::move(surface));
+    }
+    catch (const InputError & error)
+    {
+      throw InputError(source + ": " + error.what());
+    }
+    out << "label surface: " << surfaces.back().Vertices.rows() << " vertices, " << surfaces.back().Triangles.rows()
+        << " triangles (marching cubes" << (settings.SmoothIterations > 0 ? ", smoothed" : "") << ")\n";
+  }
+  else
+  {
+    for (const std::string & path : settings.Meshes)
+    {
+      if (IsTetrahedralMeshFile(path))
+      {
+        throw InputError("--mesh '" + path +
+                         "': a tetrahedral mesh can only be given alone (several --mesh are closed surfaces)");
+      }
+      surfaces.push_back(ReadSurface(path));
+      if (ras)
+      {
+        FlipRAS(surfaces.back().Vertices);
+      }
+      source += (source.empty() ? "--mesh '" : ", '") + path + "'";
+    }
+  }
+  TetrahedralizationOptions options;
+  options.RadiusEdgeRatio = settings.RadiusEdgeRatio;
+  options.MaximumVolume = settings.MaximumVolume;
+  options.MinimumDihedralAngle = settings.MinimumDihedralAngle;
+  options.Domain = ParseDomain(settings.Domain);
+  input.Mesh = Tetrahedralize(surfaces, options, source, &input.TetGen);
+  input.Tetrahedralized = true;
+  input.Description = source;
+  return input;
+}
+
+nlohmann::json
+IterationsJSON(const std::vector<IterationRecord> & iterations)
+{
+  nlohmann::json records = nlohmann::json::array();
+  for (const IterationRecord & record : iterations)
+  {
+    records.push_back({ { "iteration", record.Iteration },
+                        { "delta", record.StepLength },
+                        { "delta_bound", record.StepLengthBound },
+                        { "residual", record.Residual },
+                        { "min_step_det", record.MinimumStepDeterminant },
+                        { "rerouted_pairs", record.ReroutedPairs },
+                        { "seconds", record.Seconds } });
+  }
+  return records;
+}
+
+/** Self-intersections of the deformed region boundary: where one wall would have passed through another. */
+Eigen::Index
+BoundaryIntersections(const TriangleSurface & boundary, const PointMatrix<3> & positions)
+{
+  TriangleSurface deformed = boundary;
+  deformed.Vertices = positions;
+  return CheckSurface(CompactSurface(deformed), true).SelfIntersectingPairs;
+}
+
+int
+RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & err)
+{
+  const auto start = Clock::now();
+  StagedOutputs staged;
+  const auto readStart = Clock::now();
+  const LandmarkPairs landmarks = settings.Landmarks.empty()
+                                    ? ReadLandmarkPairs(settings.SourceLandmarks, settings.TargetLandmarks)
+                                    : ReadLandmarkPairs(settings.Landmarks);
+  InputMesh input = ReadInputMesh(settings, out);
+  const double readSeconds = SecondsSince(readStart) - input.TetGen.Seconds;
+  const TetrahedralMesh & mesh = input.Mesh;
+  const double meanEdge = MeanEdgeLength(mesh);
+  const double tolerance = settings.Tolerance > 0.0 ? settings.Tolerance : 1e-3 * meanEdge;
+  out << std::setprecision(6) << "mesh: " << mesh.Vertices.rows() << " vertices, " << mesh.Tetrahedra.rows()
+      << " tetrahedra";
+  if (input.Tetrahedralized)
+  {
+    out << " (TetGen -" << input.TetGen.Switches << ", " << input.TetGen.MaterialRegions << " of "
+        << input.TetGen.EnclosedRegions << " enclosed regions meshed, " << std::setprecision(3) << input.TetGen.Seconds
+        << " s)";
+  }
+  out << std::setprecision(6) << "; mean edge " << meanEdge << "\n";
+
+  FoldoverFreeDeformationOptions options;
+  options.Kernel = ParseKernelOption(settings.Kernel, "--kernel");
+  options.SafetyFactor = settings.SafetyFactor;
+  options.MaximumIterations = settings.MaximumIterations;
+  options.RerouteCrossingPaths = !settings.NoReroute;
+  options.Tolerance = tolerance;
+  options.Validate();
+
+  std::unique_ptr<ProgressBar> progress;
+  if (!settings.Quiet)
+  {
+    progress = std::make_unique<ProgressBar>(err, "foldfree tetwarp");
+    options.Observer = [&out, &progress](const IterationRecord & record)
+    {
+      std::ostringstream line;
+      line << std::setprecision(4) << "iteration " << record.Iteration << ": delta " << record.StepLength
+           << ", residual " << record.Residual;
+      ProgressLine(out, line.str(), progress.get());
+    };
+  }
+
+  const ITKTetrahedralMeshType::Pointer itkMesh = itk::TetrahedralMeshToITKMesh<ITKTetrahedralMeshType>(mesh);
+  using FilterType = itk::FoldoverFreeLandmarkWarpMeshFilter<ITKTetrahedralMeshType>;
+  auto filter = FilterType::New();
+  filter->SetInput(itkMesh);
+  FilterType::LandmarkContainer source(static_cast<std::size_t>(landmarks.Fixed.rows()));
+  FilterType::LandmarkContainer target(source.size());
+  for (std::size_t k = 0; k < source.size(); ++k)
+  {
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      source[k][d] = landmarks.Fixed(Eigen::Index(k), d);
+      target[k][d] = landmarks.Moving(Eigen::Index(k), d);
+    }
+  }
+  filter->SetSourceLandmarks(source);
+  filter->SetTargetLandmarks(target);
+  filter->SetOptions(options);
+  if (progress)
+  {
+    ObserveProgress(*progress, filter);
+  }
+  const auto deformStart = Clock::now();
+  try
+  {
+    filter->Update();
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    throw InputError(error.GetDescription());
+  }
+  const double deformSeconds = SecondsSince(deformStart);
+  progress.reset();
+  const TetrahedralMeshDeformationResult & result = filter->GetResult();
+  const DeformationResult<3> & deformation = result.Deformation;
+  double largestResidual = 0.0;
+  const PointMatrix<3> reached = deformation.Map.TransformPoints(landmarks.Fixed);
+  for (Eigen::Index k = 0; k < reached.rows(); ++k)
+  {
+    largestResidual = std::max(largestResidual, (reached.row(k) - landmarks.Moving.row(k)).norm());
+  }
+  const TriangleSurface boundary = RegionBoundarySurface(mesh);
+  const Eigen::Index boundaryIntersections = BoundaryIntersections(boundary, deformation.Positions);
+
+  nlohmann::json oneShot = nullptr;
+  double oneShotSeconds = 0.0;
+  OneShotMeshDeformation oneShotResult;
+  if (settings.CompareOneShot)
+  {
+    const auto oneShotStart = Clock::now();
+    oneShotResult = DeformTetrahedralMeshOneShot(mesh, landmarks.Fixed, landmarks.Moving, options.Kernel);
+    oneShotSeconds = SecondsSince(oneShotStart);
+    oneShot = { { "kernel", options.Kernel.Describe() },
+                { "inverted_tets", oneShotResult.InvertedTetrahedra },
+                { "min_volume_ratio", oneShotResult.MinimumVolumeRatio },
+                { "max_landmark_residual", oneShotResult.LandmarkResidual },
+                { "boundary_self_intersecting_pairs", BoundaryIntersections(boundary, oneShotResult.Positions) },
+                { "seconds", oneShotSeconds } };
+  }
+
+  // Outputs, in the coordinates of the input files.
+  const auto writeStart = Clock::now();
+  const bool ras = settings.MeshCoordinates == "RAS";
+  const auto inFileCoordinates = [ras](PointMatrix<3> points)
+  {
+    if (ras)
+    {
+      FlipRAS(points);
+    }
+    return points;
+  };
+  PointMatrix<3> displacement = deformation.Positions - mesh.Vertices;
+  if (ras)
+  {
+    FlipRAS(displacement);
+  }
+  const Eigen::VectorXd vertexJacobian = deformation.LogJacobianDeterminant.array().exp();
+  {
+    TetrahedralMesh deformed = mesh;
+    deformed.Vertices = inFileCoordinates(deformation.Positions);
+    WriteTetrahedralMesh(
+      staged.Stage(settings.Output),
+      deformed,
+      { NamedArray{ "Displacement", displacement }, NamedArray{ "JacobianDeterminant", vertexJacobian } },
+      { NamedArray{ "VolumeRatio", result.VolumeRatios },
+        NamedArray{ "JacobianDeterminant", result.CentroidJacobianDeterminants } });
+  }
+  if (!settings.Surfaces.empty())
+  {
+    TriangleSurface surface = boundary;
+    surface.Vertices = inFileCoordinates(deformation.Positions);
+    surface.PointData.push_back(NamedArray{ "Displacement", displacement });
+    WriteSurface(staged.Stage(settings.Surfaces), CompactSurface(surface));
+  }
+  if (!settings.Tetrahedralization.empty())
+  {
+    TetrahedralMesh original = mesh;
+    original.Vertices = inFileCoordinates(mesh.Vertices);
+    WriteTetrahedralMesh(staged.Stage(settings.Tetrahedralization), original);
+  }
+  if (!settings.OneShotOutput.empty())
+  {
+    TetrahedralMesh oneShotMesh = mesh;
+    oneShotMesh.Vertices = inFileCoordinates(oneShotResult.Positions);
+    WriteTetrahedralMesh(staged.Stage(settings.OneShotOutput),
+                         oneShotMesh,
+                         {},
+                         { NamedArray{ "VolumeRatio", oneShotResult.VolumeRatios } });
+  }
+
+  nlohmann::json report;
+  report["command"] = "tetwarp";
+  report["version"] = VersionString();
+  report["input"] = {
+    { "meshes", settings.Meshes },
+    { "label_image", settings.LabelImage.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.LabelImage) },
+    { "label", settings.LabelImage.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Label) },
+    { "mesh_coordinates", settings.MeshCoordinates },
+    { "landmarks",
+      settings.Landmarks.empty() ? nlohmann::json{ settings.SourceLandmarks, settings.TargetLandmarks }
+                                 : nlohmann::json(settings.Landmarks) }
+  };
+  report["mesh"] = { { "vertices", mesh.Vertices.rows() },
+                     { "tetrahedra", mesh.Tetrahedra.rows() },
+                     { "regions", mesh.Regions.size() ? mesh.Regions.maxCoeff() : 1 },
+                     { "mean_edge_length", meanEdge },
+                     { "boundary_triangles", boundary.Triangles.rows() } };
+  if (input.Tetrahedralized)
+  {
+    report["tetgen"] = { { "switches", "-" + input.TetGen.Switches },
+                         { "input_components", input.TetGen.InputComponents },
+                         { "enclosed_regions", input.TetGen.EnclosedRegions },
+                         { "material_regions", input.TetGen.MaterialRegions },
+                         { "seconds", input.TetGen.Seconds } };
+  }
+  else
+  {
+    report["tetgen"] = nullptr;
+  }
+  report["landmarks"] = landmarks.Fixed.rows();
+  report["kernel"] = options.Kernel.Describe();
+  report["safety_factor"] = options.SafetyFactor;
+  report["tolerance"] = tolerance;
+  report["converged"] = deformation.Converged;
+  report["stop_reason"] = deformation.StopReason;
+  report["iterations"] = deformation.Iterations.size();
+  report["iteration_records"] = IterationsJSON(deformation.Iterations);
+  report["max_landmark_residual"] = largestResidual;
+  report["inverted_tets"] = result.InvertedTetrahedra;
+  report["min_volume_ratio"] = result.MinimumVolumeRatio;
+  report["max_volume_ratio"] = result.MaximumVolumeRatio;
+  report["min_det_j_vertices"] = vertexJacobian.minCoeff();
+  report["min_det_j_centroids"] = result.CentroidJacobianDeterminants.minCoeff();
+  report["limited_steps"] = result.LimitedSteps;
+  report["step_halvings"] = result.Halvings;
+  report["boundary_self_intersecting_pairs"] = boundaryIntersections;
+  report["one_shot"] = oneShot;
+  report["outputs"] = { { "mesh", settings.Output },
+                        { "surfaces", settings.Surfaces },
+                        { "tetrahedralization", settings.Tetrahedralization },
+                        { "one_shot_mesh", settings.OneShotOutput },
+                        { "report", settings.Report } };
+  report["seconds"] = {
+    { "read", readSeconds },        { "tetrahedralize", input.TetGen.Seconds }, { "deform", deformSeconds },
+    { "one_shot", oneShotSeconds }, { "write", SecondsSince(writeStart) },      { "total", SecondsSince(start) }
+  };
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+
+  out << std::setprecision(6) << "foldfree tetwarp: " << landmarks.Fixed.rows() << " landmark pairs, kernel "
+      << options.Kernel.Describe() << "\n"
+      << (deformation.Converged ? "converged" : "NOT converged") << " after " << deformation.Iterations.size()
+      << " iterations (" << deformation.StopReason << "); max landmark residual " << std::setprecision(3)
+      << largestResidual << " (tolerance " << tolerance << ")\n"
+      << "tetrahedra: inverted " << result.InvertedTetrahedra << ", volume ratio min " << result.MinimumVolumeRatio
+      << ", max " << result.MaximumVolumeRatio << "; steps shortened by the per-tetrahedron check "
+      << result.LimitedSteps << " (" << result.Halvings << " halvings); boundary self-intersections "
+      << boundaryIntersections << "\n";
+  if (settings.CompareOneShot)
+  {
+    out << "one-shot " << options.Kernel.Describe() << ": inverted tetrahedra " << oneShotResult.InvertedTetrahedra
+        << " of " << mesh.Tetrahedra.rows() << ", volume ratio min " << oneShotResult.MinimumVolumeRatio
+        << ", boundary self-intersections " << oneShot["boundary_self_intersecting_pairs"].get<Eigen::Index>() << "\n";
+  }
+  out << "time: tetrahedralize " << input.TetGen.Seconds << " s, deform " << deformSeconds << " s, total "
+      << SecondsSince(start) << " s\n"
+      << "wrote:\n";
+  for (const auto & [what, path] : { std::pair<const char *, std::string>{ "deformed mesh     ", settings.Output },
+                                     { "boundary surfaces ", settings.Surfaces },
+                                     { "tetrahedralization", settings.Tetrahedralization },
+                                     { "one-shot mesh     ", settings.OneShotOutput },
+                                     { "report            ", settings.Report } })
+  {
+    if (!path.empty())
+    {
+      out << "  " << what << " '" << path << "'\n";
+    }
+  }
+  if (!deformation.Converged)
+  {
+    err << "foldfree tetwarp: the landmarks were not all reached (largest residual " << largestResidual
+        << "); the outputs are written and no tetrahedron is inverted, but see the report\n";
+    return ExitFailure;
+  }
+  return ExitSuccess;
+}
+} // namespace
+
+int
+RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  TetWarpSettings settings;
+  CLI::App app{
+    "Deform a tetrahedral mesh onto landmarks without inverting any tetrahedron (thesis Ch. 4).\n"
+    "The mesh is a tetrahedral mesh file (.vtu, TetGen .node/.ele), or is made by TetGen from closed triangle\n"
+    "surfaces (.off .stl .ply .obj .vtp; several --mesh for nested walls or layers) or from one region of a label\n"
+    "map (marching cubes). Landmarks are a forward map of the mesh: each source point (the fixed_* columns of a\n"
+    "pair CSV) goes to its target (moving_*); they may be mesh vertices or any points. The iteration of\n"
+    "foldfree warp moves the vertices, and every step is shortened until no tetrahedron has a non-positive volume.\n"
+    "Coordinates: landmark CSV files are used as they are; Slicer .fcsv/.mrk.json are converted to LPS; mesh files\n"
+    "are LPS unless --mesh-coordinates RAS (outputs are written in the coordinates of the mesh files).\n"
+    "Exit status 0 when every landmark is reached, 1 when not (outputs are still written) or on bad input.",
+    "foldfree tetwarp"
+  };
+  auto * meshes = app.add_option("--mesh",
+                                 settings.Meshes,
+                                 "Closed triangle surface(s) to tetrahedralize (.off .stl .ply .obj .vtp; repeat for "
+                                 "nested surfaces), or one tetrahedral mesh (.vtu, .node with its .ele)");
+  auto * labelImage = app.add_option(
+    "--label-image", settings.LabelImage, "Label map (3-D image) whose region --label is tetrahedralized");
+  app.add_option("--label", settings.Label, "Label value of the region in --label-image")->capture_default_str();
+  app.add_option("--smooth", settings.SmoothIterations, "Windowed-sinc smoothing iterations of the label surface")
+    ->capture_default_str();
+  meshes->excludes(labelImage);
+  app.add_option("--mesh-coordinates", settings.MeshCoordinates, "Coordinate system of the mesh files: LPS or RAS")
+    ->check(CLI::IsMember({ "LPS", "RAS" }))
+    ->capture_default_str();
+  auto * pairs = app.add_option(
+    "-l,--landmarks",
+    settings.Landmarks,
+    "Landmark pair CSV, header fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z[,label]: fixed = source, moving = "
+    "target");
+  auto * sourceLandmarks = app.add_option("--source-landmarks",
+                                          settings.SourceLandmarks,
+                                          "Source points: Slicer .fcsv/.mrk.json, CSV with header x,y,z, elastix .pts");
+  auto * targetLandmarks = app.add_option(
+    "--target-landmarks", settings.TargetLandmarks, "Their targets (same formats; same order, or matched by label)");
+  pairs->excludes(sourceLandmarks)->excludes(targetLandmarks);
+  sourceLandmarks->needs(targetLandmarks);
+  targetLandmarks->needs(sourceLandmarks);
+  app
+    .add_option("-o,--output",
+                settings.Output,
+                "Deformed mesh (.vtu): cell data Region, VolumeRatio, JacobianDeterminant (smooth map at the "
+                "centroid); point data Displacement, JacobianDeterminant")
+    ->required();
+  app.add_option("--surfaces",
+                 settings.Surfaces,
+                 "Deformed boundary and region-interface surfaces (.vtp with RegionInside/RegionOutside, .stl, .ply, "
+                 ".obj, .off)");
+  app.add_option("--tetrahedralization", settings.Tetrahedralization, "The undeformed mesh (.vtu), e.g. TetGen's");
+  app.add_option("-r,--report", settings.Report, "JSON report: mesh, iterations, residuals, volume ratios, timings");
+  app.add_option("-k,--kernel", settings.Kernel, "tps, biharmonic, gaussian:SIGMA or wendland:RADIUS")
+    ->capture_default_str();
+  app.add_option(
+    "--tolerance", settings.Tolerance, "Landmark tolerance, mesh units (default 1e-3 of the mean edge length)");
+  app.add_option("--safety-factor", settings.SafetyFactor, "s in delta = min(1, s * bound) (Eq. 4.15), in (0, 1)")
+    ->capture_default_str();
+  app.add_option("--max-iterations", settings.MaximumIterations, "Iteration limit")->capture_default_str();
+  app.add_flag("--no-reroute", settings.NoReroute, "Do not reroute crossing landmark paths (may stop short)");
+  app
+    .add_option("--radius-edge-ratio",
+                settings.RadiusEdgeRatio,
+                "TetGen quality -q: maximum radius-edge ratio (>= 1.1), 0 for none")
+    ->capture_default_str();
+  app
+    .add_option("--min-dihedral-angle",
+                settings.MinimumDihedralAngle,
+                "TetGen -q/: minimum dihedral angle (degrees) refinement aims for; removes slivers, whose volume a "
+                "small motion of their corners inverts")
+    ->capture_default_str();
+  app.add_option("--max-volume", settings.MaximumVolume, "TetGen -a: maximum tetrahedron volume, 0 for none")
+    ->capture_default_str();
+  app
+    .add_option("--domain",
+                settings.Domain,
+                "Which enclosed regions are meshed: winding (by surface orientation: an inward-facing inner wall is a "
+                "cavity), even-odd (nesting depth 1, 3, ...), filled (all, each its own region)")
+    ->check(CLI::IsMember({ "winding", "even-odd", "filled" }))
+    ->capture_default_str();
+  auto * compare = app.add_flag("--compare-one-shot",
+                                settings.CompareOneShot,
+                                "Also apply the single-solve RBF (as ITK's thin-plate spline) and count its inverted "
+                                "tetrahedra");
+  app.add_option("--one-shot-output", settings.OneShotOutput, "Write the one-shot mesh (.vtu, cell data VolumeRatio)")
+    ->needs(compare);
+  app.add_option("--threads", settings.Threads, "Number of threads (default: all cores)")->check(CLI::Range(1u, 1024u));
+  app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
+  app.add_flag("-q,--quiet", settings.Quiet, "No progress bar or per-iteration lines");
+  if (const auto done = ParseCommandLine(app, args, out, err))
+  {
+    return *done;
+  }
+  if (settings.Meshes.empty() && settings.LabelImage.empty())
+  {
+    app.exit(CLI::RequiredError("--mesh or --label-image"), out, err);
+    return ExitUsage;
+  }
+  if (settings.Landmarks.empty() && settings.SourceLandmarks.empty())
+  {
+    app.exit(CLI::RequiredError("--landmarks or --source-landmarks with --target-landmarks"), out, err);
+    return ExitUsage;
+  }
+  return RunReportingErrors(
+    "tetwarp",
+    err,
+    [&]() -> int
+    {
+      const std::vector<std::string> outputs{
+        settings.Output, settings.Surfaces, settings.Tetrahedralization, settings.OneShotOutput, settings.Report
+      };
+      const std::vector<std::string> options{
+        "--output", "--surfaces", "--tetrahedralization", "--one-shot-output", "--report"
+      };
+      for (std::size_t k = 0; k < outputs.size(); ++k)
+      {
+        if (!outputs[k].empty())
+        {
+          CheckOutputPath(outputs[k], settings.Force, options[k]);
+        }
+      }
+      const auto extension = [](const std::string & path)
+      {
+        std::string text = std::filesystem::path(path).extension().string();
+        std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        return text;
+      };
+      for (std::size_t k = 0; k < outputs.size(); ++k)
+      {
+        const std::string & path = outputs[k];
+        if (path.empty() || options[k] == "--report")
+        {
+          continue;
+        }
+        const std::string type = extension(path);
+        const bool surface = options[k] == "--surfaces";
+        const bool valid = surface
+                             ? (type == ".vtp" || type == ".stl" || type == ".ply" || type == ".obj" || type == ".off")
+                             : type == ".vtu";
+        if (!valid)
+        {
+          throw InputError(options[k] + " '" + path + "': " +
+                           (surface ? "surfaces are written as .vtp, .stl, .ply, .obj or .off"
+                                    : "tetrahedral meshes are written as .vtu (VTK XML UnstructuredGrid)"));
+        }
+      }
+      std::vector<std::string> inputs = settings.Meshes;
+      inputs.insert(inputs.end(),
+                    { settings.LabelImage, settings.Landmarks, settings.SourceLandmarks, settings.TargetLandmarks });
+      CheckDistinctPaths(inputs, outputs);
+      std::unique_ptr<tbb::global_control> threads;
+      if (settings.Threads > 0)
+      {
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, settings.Threads);
+      }
+      return RunTetWarp(settings, out, err);
+    });
+}
+
+} // namespace foldfree

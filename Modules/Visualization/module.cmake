@@ -1,0 +1,16 @@
+foldfree_module(Visualization
+  DOCUMENTATION "VTK surfaces: triangle-surface files (.off .stl .ply .obj .vtp), isosurfaces and label-region
+surfaces of volumes in physical LPS space (flying edges), and the checks that make a fold visible as numbers:
+connected components, Euler characteristic, boundary and non-manifold edges, orientation, self-intersecting
+triangle pairs and intersections between surfaces."
+  DEPENDS Core
+  EXTERNAL VTK
+  COMPONENTS_VTK
+    CommonCore
+    CommonDataModel
+    CommonExecutionModel
+    FiltersCore
+    FiltersGeneral
+    IOGeometry
+    IOPLY
+    IOXML)

@@ -1,0 +1,503 @@
+#include "ffSurfaceIO.h"
+#include "ffInputError.h"
+#include "ffSurfaceTextFiles.h"
+#include "ffSurfaceValidation.h"
+#include "ffVTKMessages.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellArrayIterator.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkOBJReader.h>
+#include <vtkPLYReader.h>
+#include <vtkPLYWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSTLReader.h>
+#include <vtkSTLWriter.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <climits>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <random>
+#include <system_error>
+#include <vector>
+
+namespace foldfree
+{
+
+namespace
+{
+
+using detail::VTKMessages;
+
+enum class SurfaceFormat
+{
+  OFF,
+  STL,
+  PLY,
+  OBJ,
+  VTP
+};
+
+SurfaceFormat
+FormatOf(const std::string & path)
+{
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(),
+                 extension.end(),
+                 extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".off")
+  {
+    return SurfaceFormat::OFF;
+  }
+  if (extension == ".stl")
+  {
+    return SurfaceFormat::STL;
+  }
+  if (extension == ".ply")
+  {
+    return SurfaceFormat::PLY;
+  }
+  if (extension == ".obj")
+  {
+    return SurfaceFormat::OBJ;
+  }
+  if (extension == ".vtp")
+  {
+    return SurfaceFormat::VTP;
+  }
+  throw InputError(
+    path + ": " +
+    (extension.empty() ? std::string("no file extension") : "unknown surface file extension '" + extension + "'") +
+    "; supported: .off, .stl, .ply, .obj, .vtp");
+}
+
+void
+CheckReadable(const std::string & path)
+{
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status))
+  {
+    throw InputError(path + ": the file does not exist");
+  }
+  if (!std::filesystem::is_regular_file(status))
+  {
+    throw InputError(path + ": not a regular file");
+  }
+  if (!std::ifstream(path, std::ios::binary))
+  {
+    throw InputError(path + ": the file cannot be opened for reading (permissions?)");
+  }
+}
+
+/** Runs `reader` on `path`, throwing InputError with VTK's own message on failure. */
+template <typename TReader>
+vtkSmartPointer<vtkPolyData>
+RunReader(TReader * reader, const std::string & path, VTKMessages * messages)
+{
+  messages->Watch(reader);
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  if (messages->Failed())
+  {
+    throw InputError(path + ": " + messages->Summary());
+  }
+  return reader->GetOutput();
+}
+
+vtkSmartPointer<vtkPolyData>
+ReadPolyData(const std::string & path, SurfaceFormat format)
+{
+  const auto messages = vtkSmartPointer<VTKMessages>::New();
+  switch (format)
+  {
+    case SurfaceFormat::STL:
+    {
+      const auto reader = vtkSmartPointer<vtkSTLReader>::New();
+      reader->MergingOn();
+      reader->ScalarTagsOff();
+      return RunReader(reader.Get(), path, messages);
+    }
+    case SurfaceFormat::PLY:
+    {
+      if (!vtkPLYReader::CanReadFile(path.c_str()))
+      {
+        throw InputError(path + ": not a PLY file (it does not begin with a 'ply' header)");
+      }
+      const auto reader = vtkSmartPointer<vtkPLYReader>::New();
+      return RunReader(reader.Get(), path, messages);
+    }
+    case SurfaceFormat::OBJ:
+    {
+      const auto reader = vtkSmartPointer<vtkOBJReader>::New();
+      return RunReader(reader.Get(), path, messages);
+    }
+    case SurfaceFormat::VTP:
+    {
+      const auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+      reader->SetParserErrorObserver(messages);
+      reader->SetReaderErrorObserver(messages);
+      return RunReader(reader.Get(), path, messages);
+    }
+    case SurfaceFormat::OFF:
+      break;
+  }
+  throw InputError(path + ": no VTK reader for this format");
+}
+
+/** The numeric arrays of `data` (string and other non-numeric arrays are skipped), one row per entry of `rows`. */
+std::vector<NamedArray>
+ReadArrays(vtkFieldData * data, const std::vector<vtkIdType> & rows, vtkIdType tupleCount, const std::string & path)
+{
+  std::vector<NamedArray> arrays;
+  for (int a = 0; a < data->GetNumberOfArrays(); ++a)
+  {
+    vtkDataArray * array = data->GetArray(a);
+    if (!array)
+    {
+      continue;
+    }
+    const std::string name = array->GetName() ? array->GetName() : "Unnamed" + std::to_string(a);
+    if (array->GetNumberOfTuples() != tupleCount)
+    {
+      throw InputError(path + ": array '" + name + "' has " + std::to_string(array->GetNumberOfTuples()) +
+                       " tuples where " + std::to_string(tupleCount) + " are needed");
+    }
+    NamedArray named{ name, Eigen::MatrixXd(static_cast<Eigen::Index>(rows.size()), array->GetNumberOfComponents()) };
+    for (std::size_t r = 0; r < rows.size(); ++r)
+    {
+      for (int c = 0; c < array->GetNumberOfComponents(); ++c)
+      {
+        named.Values(static_cast<Eigen::Index>(r), c) = array->GetComponent(rows[r], c);
+      }
+    }
+    arrays.push_back(std::move(named));
+  }
+  return arrays;
+}
+
+TriangleSurface
+FromPolyData(vtkPolyData * data, const std::string & path, bool withArrays)
+{
+  for (const auto & [count, kind] :
+       { std::pair{ data->GetNumberOfVerts(), "vertex" }, std::pair{ data->GetNumberOfLines(), "line" } })
+  {
+    if (count > 0)
+    {
+      throw InputError(path + ": holds " + std::to_string(count) + " " + kind +
+                       " cell(s); only triangle surfaces are read (vertex and line cells are refused rather than "
+                       "dropped)");
+    }
+  }
+  const vtkIdType pointCount = data->GetNumberOfPoints();
+  if (pointCount > INT_MAX)
+  {
+    throw InputError(path + ": too many points (" + std::to_string(pointCount) + ")");
+  }
+  TriangleSurface surface;
+  surface.Vertices.resize(pointCount, 3);
+  for (vtkIdType p = 0; p < pointCount; ++p)
+  {
+    double point[3];
+    data->GetPoint(p, point);
+    if (!std::isfinite(point[0]) || !std::isfinite(point[1]) || !std::isfinite(point[2]))
+    {
+      throw InputError(path + ": point " + std::to_string(p) + " has a non-finite coordinate (NaN or Inf)");
+    }
+    surface.Vertices.row(p) << point[0], point[1], point[2];
+  }
+
+  // Triangles and, for the cell arrays, the cell each came from (polygons first, then strips, as vtkPolyData numbers
+  // its cells once vertex and line cells are excluded).
+  std::vector<std::array<vtkIdType, 3>> triangles;
+  std::vector<vtkIdType> sourceCells;
+  const auto checkIds = [&](const char * kind, vtkIdType cell, vtkIdType count, const vtkIdType * ids)
+  {
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      if (ids[i] < 0 || ids[i] >= pointCount)
+      {
+        throw InputError(path + ": " + kind + " " + std::to_string(cell) + " refers to point " +
+                         std::to_string(ids[i]) + ", but the file has " + std::to_string(pointCount) + " points");
+      }
+    }
+  };
+  {
+    const auto iterator = vtk::TakeSmartPointer(data->GetPolys()->NewIterator());
+    for (iterator->GoToFirstCell(); !iterator->IsDoneWithTraversal(); iterator->GoToNextCell())
+    {
+      vtkIdType count = 0;
+      const vtkIdType * ids = nullptr;
+      iterator->GetCurrentCell(count, ids);
+      const vtkIdType cell = iterator->GetCurrentCellId();
+      if (count != 3)
+      {
+        throw InputError(path + ": polygon " + std::to_string(cell) + " has " + std::to_string(count) +
+                         " corners; only triangles are supported (triangulate the surface first)");
+      }
+      checkIds("polygon", cell, count, ids);
+      triangles.push_back({ ids[0], ids[1], ids[2] });
+      sourceCells.push_back(cell);
+    }
+  }
+  {
+    // A strip of n points holds the triangles (k, k+1, k+2), every second one reversed to keep one orientation;
+    // the degenerate triangles strips use to turn corners are dropped.
+    const vtkIdType polygonCount = data->GetNumberOfPolys();
+    const auto iterator = vtk::TakeSmartPointer(data->GetStrips()->NewIterator());
+    for (iterator->GoToFirstCell(); !iterator->IsDoneWithTraversal(); iterator->GoToNextCell())
+    {
+      vtkIdType count = 0;
+      const vtkIdType * ids = nullptr;
+      iterator->GetCurrentCell(count, ids);
+      const vtkIdType strip = iterator->GetCurrentCellId();
+      checkIds("triangle strip", strip, count, ids);
+      for (vtkIdType k = 0; k + 2 < count; ++k)
+      {
+        const std::array<vtkIdType, 3> triangle = k % 2 == 0
+                                                    ? std::array<vtkIdType, 3>{ ids[k], ids[k + 1], ids[k + 2] }
+                                                    : std::array<vtkIdType, 3>{ ids[k + 1], ids[k], ids[k + 2] };
+        if (triangle[0] != triangle[1] && triangle[1] != triangle[2] && triangle[2] != triangle[0])
+        {
+          triangles.push_back(triangle);
+          sourceCells.push_back(polygonCount + strip);
+        }
+      }
+    }
+  }
+  if (triangles.empty())
+  {
+    throw InputError(path + ": no triangles (" + std::to_string(pointCount) + " points)");
+  }
+  surface.Triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      surface.Triangles(static_cast<Eigen::Index>(t), c) = static_cast<int>(triangles[t][static_cast<std::size_t>(c)]);
+    }
+  }
+  if (withArrays)
+  {
+    std::vector<vtkIdType> pointRows(static_cast<std::size_t>(pointCount));
+    std::iota(pointRows.begin(), pointRows.end(), vtkIdType{ 0 });
+    surface.PointData = ReadArrays(data->GetPointData(), pointRows, pointCount, path);
+    surface.CellData = ReadArrays(data->GetCellData(), sourceCells, data->GetNumberOfCells(), path);
+  }
+  return surface;
+}
+
+vtkSmartPointer<vtkPolyData>
+ToPolyData(const TriangleSurface & surface, bool withArrays)
+{
+  const auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(surface.Vertices.rows());
+  for (Eigen::Index v = 0; v < surface.Vertices.rows(); ++v)
+  {
+    points->SetPoint(v, surface.Vertices(v, 0), surface.Vertices(v, 1), surface.Vertices(v, 2));
+  }
+  const auto offsets = vtkSmartPointer<vtkIdTypeArray>::New();
+  const auto connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
+  offsets->SetNumberOfValues(surface.Triangles.rows() + 1);
+  connectivity->SetNumberOfValues(3 * surface.Triangles.rows());
+  for (Eigen::Index t = 0; t <= surface.Triangles.rows(); ++t)
+  {
+    offsets->SetValue(t, 3 * t);
+  }
+  for (Eigen::Index t = 0; t < surface.Triangles.rows(); ++t)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      connectivity->SetValue(3 * t + c, surface.Triangles(t, c));
+    }
+  }
+  const auto polys = vtkSmartPointer<vtkCellArray>::New();
+  polys->SetData(offsets, connectivity);
+  const auto data = vtkSmartPointer<vtkPolyData>::New();
+  data->SetPoints(points);
+  data->SetPolys(polys);
+  if (withArrays)
+  {
+    const auto addArrays = [](const std::vector<NamedArray> & arrays, vtkFieldData * target)
+    {
+      for (const NamedArray & named : arrays)
+      {
+        const auto array = vtkSmartPointer<vtkDoubleArray>::New();
+        array->SetName(named.Name.c_str());
+        array->SetNumberOfComponents(static_cast<int>(named.Values.cols()));
+        array->SetNumberOfTuples(named.Values.rows());
+        for (Eigen::Index r = 0; r < named.Values.rows(); ++r)
+        {
+          for (Eigen::Index c = 0; c < named.Values.cols(); ++c)
+          {
+            array->SetComponent(r, static_cast<int>(c), named.Values(r, c));
+          }
+        }
+        target->AddArray(array);
+      }
+    };
+    addArrays(surface.PointData, data->GetPointData());
+    addArrays(surface.CellData, data->GetCellData());
+  }
+  return data;
+}
+
+template <typename TWriter>
+void
+RunWriter(TWriter * writer, vtkPolyData * data, const std::string & temporaryPath, const std::string & path)
+{
+  const auto messages = vtkSmartPointer<VTKMessages>::New();
+  messages->Watch(writer);
+  writer->SetInputData(data);
+  writer->SetFileName(temporaryPath.c_str());
+  const int written = writer->Write();
+  if (written != 1 || writer->GetErrorCode() != 0 || messages->Failed())
+  {
+    throw InputError(path + ": writing failed: " + messages->Summary());
+  }
+}
+
+void
+WriteText(const std::string & temporaryPath,
+          const std::string & path,
+          void (*write)(std::ostream &, const TriangleSurface &),
+          const TriangleSurface & surface)
+{
+  std::ofstream stream(temporaryPath, std::ios::binary | std::ios::trunc);
+  write(stream, surface);
+  stream.close();
+  if (!stream)
+  {
+    throw InputError(path + ": writing failed (disk full?)");
+  }
+}
+
+/** Removes the temporary file unless Keep() was called: no partial output survives a failure. */
+class TemporaryFile
+{
+public:
+  explicit TemporaryFile(std::filesystem::path path) : m_Path(std::move(path)) {}
+  ~TemporaryFile()
+  {
+    if (!m_Kept)
+    {
+      std::error_code ignored;
+      std::filesystem::remove(m_Path, ignored);
+    }
+  }
+  TemporaryFile(const TemporaryFile &) = delete;
+  TemporaryFile &
+  operator=(const TemporaryFile &) = delete;
+
+  const std::filesystem::path &
+  Path() const
+  {
+    return m_Path;
+  }
+  void
+  Keep()
+  {
+    m_Kept = true;
+  }
+
+private:
+  std::filesystem::path m_Path;
+  bool m_Kept{ false };
+};
+
+} // namespace
+
+TriangleSurface
+ReadSurface(const std::string & path)
+{
+  const SurfaceFormat format = FormatOf(path);
+  CheckReadable(path);
+  TriangleSurface surface = format == SurfaceFormat::OFF
+                              ? detail::ReadOFF(path)
+                              : FromPolyData(ReadPolyData(path, format), path, format == SurfaceFormat::VTP);
+  detail::ValidateSurfaceGeometry(surface, path);
+  return surface;
+}
+
+void
+WriteSurface(const std::string & path, const TriangleSurface & surface)
+{
+  const SurfaceFormat format = FormatOf(path);
+  detail::ValidateSurface(surface, path);
+  if (surface.Triangles.rows() == 0)
+  {
+    throw InputError(path + ": the surface has no triangles");
+  }
+  const std::filesystem::path target(path);
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error))
+  {
+    throw InputError(path + ": the folder '" + folder.string() + "' does not exist");
+  }
+  // Same folder (so the rename cannot cross file systems) and same extension (so nothing that looks at the name
+  // mistakes the format), under a name no other writer uses.
+  std::random_device random;
+  TemporaryFile temporary(folder /
+                          (target.stem().string() + ".tmp-" + std::to_string(random()) + target.extension().string()));
+  const std::string temporaryPath = temporary.Path().string();
+  if (!std::ofstream(temporaryPath, std::ios::binary | std::ios::trunc))
+  {
+    throw InputError(path + ": cannot create a file in the folder '" + folder.string() + "' (permissions?)");
+  }
+  switch (format)
+  {
+    case SurfaceFormat::OFF:
+      WriteText(temporaryPath, path, detail::WriteOFF, surface);
+      break;
+    case SurfaceFormat::OBJ:
+      WriteText(temporaryPath, path, detail::WriteOBJ, surface);
+      break;
+    case SurfaceFormat::STL:
+    {
+      const auto writer = vtkSmartPointer<vtkSTLWriter>::New();
+      writer->SetFileTypeToBinary();
+      RunWriter(writer.Get(), ToPolyData(surface, false), temporaryPath, path);
+      break;
+    }
+    case SurfaceFormat::PLY:
+    {
+      const auto writer = vtkSmartPointer<vtkPLYWriter>::New();
+      writer->SetFileTypeToBinary();
+      RunWriter(writer.Get(), ToPolyData(surface, false), temporaryPath, path);
+      break;
+    }
+    case SurfaceFormat::VTP:
+    {
+      const auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+      writer->SetDataModeToAppended();
+      writer->EncodeAppendedDataOff();
+      writer->SetHeaderTypeToUInt64();
+      RunWriter(writer.Get(), ToPolyData(surface, true), temporaryPath, path);
+      break;
+    }
+  }
+  std::filesystem::rename(temporary.Path(), target, error);
+  if (error)
+  {
+    throw InputError(path + ": cannot move the written file into place: " + error.message());
+  }
+  temporary.Keep();
+}
+
+} // namespace foldfree

@@ -1,0 +1,439 @@
+#include "ffSurfaceIO.h"
+#include "ffInputError.h"
+#include "ffSurfaceChecks.h"
+
+#include "ffSurfaceTestCases.h"
+#include "ffInputErrorExpectations.h"
+#include "ffTestingHelpers.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace
+{
+using foldfree::NamedArray;
+using foldfree::TriangleSurface;
+
+using foldfree::testing::ExpectInputError;
+using foldfree::testing::WriteFile;
+
+std::string
+ExpectReadError(const std::string & path, const std::vector<std::string> & expected = {})
+{
+  return ExpectInputError([&]() { foldfree::ReadSurface(path); }, path, expected);
+}
+
+std::vector<std::string>
+FilesIn(const std::filesystem::path & folder)
+{
+  std::vector<std::string> names;
+  for (const auto & entry : std::filesystem::directory_iterator(folder))
+  {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/** A sphere whose coordinates are not representable in float, with point and cell arrays. */
+TriangleSurface
+TestSurface()
+{
+  TriangleSurface surface =
+    foldfree::testing::Jittered(foldfree::testing::UVSphere(6, 9, 1.7, Eigen::Vector3d(10.1, -3.3, 0.7)), 0.05, 5);
+  const Eigen::Index v = surface.Vertices.rows();
+  const Eigen::Index t = surface.Triangles.rows();
+  Eigen::MatrixXd distance(v, 1);
+  Eigen::MatrixXd displacement(v, 3);
+  for (Eigen::Index i = 0; i < v; ++i)
+  {
+    distance(i, 0) = (surface.Vertices.row(i) - Eigen::RowVector3d(10.1, -3.3, 0.7)).norm();
+    displacement.row(i) << 0.1 * i, -1.0 / (i + 3.0), 1e-17 * i;
+  }
+  Eigen::MatrixXd quality(t, 1);
+  Eigen::MatrixXd label(t, 1);
+  for (Eigen::Index i = 0; i < t; ++i)
+  {
+    quality(i, 0) = 1.0 / (1.0 + i);
+    label(i, 0) = static_cast<double>(i % 4);
+  }
+  surface.PointData = { NamedArray{ "Distance", distance }, NamedArray{ "Displacement", displacement } };
+  surface.CellData = { NamedArray{ "Quality", quality }, NamedArray{ "Label", label } };
+  return surface;
+}
+
+void
+ExpectVerticesNear(const foldfree::PointMatrix<3> & actual, const foldfree::PointMatrix<3> & expected)
+{
+  ASSERT_EQ(actual.rows(), expected.rows());
+  for (Eigen::Index v = 0; v < expected.rows(); ++v)
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      // float32 keeps 24 bits: 6e-8 relative.
+      EXPECT_NEAR(actual(v, d), expected(v, d), 1e-6 * std::max(1.0, std::abs(expected(v, d)))) << v << "," << d;
+    }
+  }
+}
+
+const char * const TetrahedronSTL = R"(solid tetrahedron
+ facet normal 0 0 -1
+  outer loop
+   vertex 0 0 0
+   vertex 0 1 0
+   vertex 1 0 0
+  endloop
+ endfacet
+ facet normal 0 -1 0
+  outer loop
+   vertex 0 0 0
+   vertex 1 0 0
+   vertex 0 0 1
+  endloop
+ endfacet
+ facet normal -1 0 0
+  outer loop
+   vertex 0 0 0
+   vertex 0 0 1
+   vertex 0 1 0
+  endloop
+ endfacet
+ facet normal 0.577 0.577 0.577
+  outer loop
+   vertex 1 0 0
+   vertex 0 1 0
+   vertex 0 0 1
+  endloop
+ endfacet
+endsolid tetrahedron
+)";
+
+std::string
+TetrahedronPLY(const std::string & lastFace)
+{
+  return "ply\nformat ascii 1.0\ncomment written by hand\nelement vertex 4\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n" +
+         lastFace + "\n";
+}
+
+const char * const TetrahedronOBJ = R"(# a tetrahedron written by hand
+o tetrahedron
+v 0 0 0
+v 1 0 0
+v 0 1 0
+v 0 0 1
+f 1 3 2
+f 1 2 4
+f 1 4 3
+f 2 3 4
+)";
+
+/** A VTK XML PolyData file with one triangle polygon, one strip of six points, a numeric point array, a numeric cell
+ * array and a string cell array. */
+std::string
+StripVTP(const std::string & polys = "0 1 6", const std::string & polyOffsets = "3", const std::string & lines = "")
+{
+  return std::string(R"(<?xml version="1.0"?>
+<VTKFile type="PolyData" version="0.1" byte_order="LittleEndian">
+  <PolyData>
+    <Piece NumberOfPoints="7" NumberOfVerts="0" NumberOfLines=")") +
+         (lines.empty() ? "0" : "1") + R"(" NumberOfStrips="1" NumberOfPolys="1">
+      <PointData>
+        <DataArray type="Float32" Name="Height" format="ascii">0 1 2 3 4 5 6</DataArray>
+      </PointData>
+      <CellData>
+        <DataArray type="Float64" Name="CellValue" format="ascii">)" +
+         (lines.empty() ? "10 20" : "5 10 20") + R"(</DataArray>
+        <Array type="String" Name="Tag" format="ascii">)" +
+         (lines.empty() ? "112 0 115 0" : "108 0 112 0 115 0") + R"(</Array>
+      </CellData>
+      <Points>
+        <DataArray type="Float64" NumberOfComponents="3" format="ascii">
+          0 0 0  0 1 0  1 0 0  1 1 0  2 0 0  2 1 0  -1 0.5 0
+        </DataArray>
+      </Points>
+)" +
+         (lines.empty() ? std::string()
+                        : R"(      <Lines>
+        <DataArray type="Int64" Name="connectivity" format="ascii">)" +
+                            lines + R"(</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">2</DataArray>
+      </Lines>
+)") + R"(      <Polys>
+        <DataArray type="Int64" Name="connectivity" format="ascii">)" +
+         polys + R"(</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">)" +
+         polyOffsets + R"(</DataArray>
+      </Polys>
+      <Strips>
+        <DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3 4 5</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">6</DataArray>
+      </Strips>
+    </Piece>
+  </PolyData>
+</VTKFile>
+)";
+}
+
+void
+ExpectTetrahedron(const TriangleSurface & surface)
+{
+  const foldfree::SurfaceCheckReport report = foldfree::CheckSurface(surface);
+  EXPECT_EQ(report.Vertices, 4);
+  EXPECT_EQ(report.Triangles, 4);
+  EXPECT_TRUE(report.Closed);
+  EXPECT_TRUE(report.ConsistentlyOriented);
+  EXPECT_NEAR(foldfree::SignedVolume(surface), 1.0 / 6.0, 1e-12);
+}
+
+} // namespace
+
+TEST(SurfaceIO, OFFAndVTPRoundTripsAreExact)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_ExactRoundTrips");
+  const TriangleSurface surface = TestSurface();
+  for (const char * name : { "surface.off", "surface.vtp", "upper.OFF" })
+  {
+    const std::string path = (folder / name).string();
+    foldfree::WriteSurface(path, surface);
+    const TriangleSurface read = foldfree::ReadSurface(path);
+    EXPECT_EQ(read.Vertices, surface.Vertices) << name;
+    EXPECT_EQ(read.Triangles, surface.Triangles) << name;
+  }
+  const TriangleSurface vtp = foldfree::ReadSurface((folder / "surface.vtp").string());
+  ASSERT_EQ(vtp.PointData.size(), 2u);
+  ASSERT_EQ(vtp.CellData.size(), 2u);
+  for (std::size_t a = 0; a < 2; ++a)
+  {
+    EXPECT_EQ(vtp.PointData[a].Name, surface.PointData[a].Name);
+    EXPECT_EQ(vtp.PointData[a].Values, surface.PointData[a].Values);
+    EXPECT_EQ(vtp.CellData[a].Name, surface.CellData[a].Name);
+    EXPECT_EQ(vtp.CellData[a].Values, surface.CellData[a].Values);
+  }
+  // .off holds geometry only.
+  EXPECT_TRUE(foldfree::ReadSurface((folder / "surface.off").string()).PointData.empty());
+  // Nothing but the outputs: the temporary files were renamed, not copied.
+  EXPECT_EQ(FilesIn(folder), (std::vector<std::string>{ "surface.off", "surface.vtp", "upper.OFF" }));
+}
+
+TEST(SurfaceIO, FloatFormatsRoundTripToSinglePrecision)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_FloatRoundTrips");
+  const TriangleSurface surface = TestSurface();
+  for (const char * name : { "surface.obj", "surface.ply" })
+  {
+    const std::string path = (folder / name).string();
+    foldfree::WriteSurface(path, surface);
+    const TriangleSurface read = foldfree::ReadSurface(path);
+    SCOPED_TRACE(name);
+    ExpectVerticesNear(read.Vertices, surface.Vertices);
+    EXPECT_EQ(read.Triangles, surface.Triangles);
+    EXPECT_TRUE(read.PointData.empty());
+  }
+  // STL stores three corners per facet; the reader merges them back, numbering the vertices in order of first use.
+  const std::string path = (folder / "surface.stl").string();
+  foldfree::WriteSurface(path, surface);
+  const TriangleSurface read = foldfree::ReadSurface(path);
+  std::vector<int> newIndex(static_cast<std::size_t>(surface.Vertices.rows()), -1);
+  int next = 0;
+  foldfree::CellMatrix<3> renumbered = surface.Triangles;
+  for (Eigen::Index t = 0; t < surface.Triangles.rows(); ++t)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      int & index = newIndex[static_cast<std::size_t>(surface.Triangles(t, c))];
+      if (index < 0)
+      {
+        index = next++;
+      }
+      renumbered(t, c) = index;
+    }
+  }
+  foldfree::PointMatrix<3> expected(next, 3);
+  for (std::size_t v = 0; v < newIndex.size(); ++v)
+  {
+    expected.row(newIndex[v]) = surface.Vertices.row(static_cast<Eigen::Index>(v));
+  }
+  ExpectVerticesNear(read.Vertices, expected);
+  EXPECT_EQ(read.Triangles, renumbered);
+  EXPECT_EQ(FilesIn(folder), (std::vector<std::string>{ "surface.obj", "surface.ply", "surface.stl" }));
+}
+
+TEST(SurfaceIO, ReadsHandWrittenFiles)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_HandWritten");
+  {
+    SCOPED_TRACE("ASCII STL");
+    ExpectTetrahedron(foldfree::ReadSurface(WriteFile(folder / "tetrahedron.stl", TetrahedronSTL)));
+  }
+  {
+    SCOPED_TRACE("ASCII PLY");
+    const TriangleSurface ply = foldfree::ReadSurface(WriteFile(folder / "tetrahedron.ply", TetrahedronPLY("3 1 2 3")));
+    ExpectTetrahedron(ply);
+    EXPECT_EQ(ply.Triangles.row(1), Eigen::RowVector3i(0, 1, 3));
+  }
+  {
+    SCOPED_TRACE("OBJ");
+    const TriangleSurface obj = foldfree::ReadSurface(WriteFile(folder / "tetrahedron.obj", TetrahedronOBJ));
+    ExpectTetrahedron(obj);
+    EXPECT_EQ(obj.Triangles.row(0), Eigen::RowVector3i(0, 2, 1));
+  }
+  {
+    SCOPED_TRACE("OFF with comments, counts on the header line and face colours");
+    const TriangleSurface off = foldfree::ReadSurface(WriteFile(folder / "tetrahedron.off",
+                                                                "OFF 4 4 6 # counts here\n"
+                                                                "# a comment line\n\n"
+                                                                "0 0 0\n1 0 0\n0 1 0\n  0 0 1  # last vertex\n"
+                                                                "3 0 2 1 255 0 0\n3 0 1 3 0.5 0.5 0.5 1\n"
+                                                                "3 0 3 2\n3 1 2 3 7\n"));
+    ExpectTetrahedron(off);
+  }
+  {
+    SCOPED_TRACE("COFF with vertex colours");
+    const TriangleSurface coff = foldfree::ReadSurface(WriteFile(folder / "colour.off",
+                                                                 "COFF\n4 4 0\n"
+                                                                 "0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n"
+                                                                 "0 1 0 0 0 255 255\n0 0 1 9 9 9 255\n"
+                                                                 "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"));
+    ExpectTetrahedron(coff);
+  }
+  {
+    SCOPED_TRACE("VTP with a strip and a string array");
+    const TriangleSurface vtp = foldfree::ReadSurface(WriteFile(folder / "strip.vtp", StripVTP()));
+    // The polygon first, then the strip's triangles with every second one reversed.
+    foldfree::CellMatrix<3> expected(5, 3);
+    expected << 0, 1, 6, 0, 1, 2, 2, 1, 3, 2, 3, 4, 4, 3, 5;
+    EXPECT_EQ(vtp.Triangles, expected);
+    EXPECT_EQ(vtp.Vertices.row(6), Eigen::RowVector3d(-1.0, 0.5, 0.0));
+    ASSERT_EQ(vtp.PointData.size(), 1u);
+    EXPECT_EQ(vtp.PointData[0].Name, "Height");
+    EXPECT_EQ(vtp.PointData[0].Values(6, 0), 6.0);
+    // The string array is skipped; the numeric one repeats the strip's value for each of its triangles.
+    ASSERT_EQ(vtp.CellData.size(), 1u);
+    EXPECT_EQ(vtp.CellData[0].Name, "CellValue");
+    EXPECT_EQ(vtp.CellData[0].Values, (Eigen::MatrixXd(5, 1) << 10, 20, 20, 20, 20).finished());
+    // A strip keeps one orientation: the flat strip's triangles all face the same way.
+    for (Eigen::Index t = 1; t < 5; ++t)
+    {
+      const auto corners = vtp.Triangles.row(t);
+      const Eigen::Vector3d a = vtp.Vertices.row(corners(0));
+      const Eigen::Vector3d b = vtp.Vertices.row(corners(1));
+      const Eigen::Vector3d c = vtp.Vertices.row(corners(2));
+      EXPECT_LT((b - a).cross(c - a).z(), 0.0) << t;
+    }
+  }
+}
+
+TEST(SurfaceIO, RefusesMissingFilesAndUnknownExtensions)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_Missing");
+  ExpectReadError((folder / "absent.vtp").string(), { "does not exist" });
+  ExpectReadError(WriteFile(folder / "surface.xyz", "OFF\n"), { "'.xyz'", ".off", ".stl", ".ply", ".obj", ".vtp" });
+  ExpectReadError(WriteFile(folder / "noextension", "OFF\n"), { "no file extension", ".vtp" });
+  std::filesystem::create_directory(folder / "folder.off");
+  ExpectReadError((folder / "folder.off").string(), { "not a regular file" });
+}
+
+TEST(SurfaceIO, RefusesMalformedOFF)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_MalformedOFF");
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  ExpectReadError(WriteFile(folder / "number.off", "OFF\n4 4 0\n0 0 0\n1 0 x\n0 1 0\n0 0 1\n3 0 1 2\n"),
+                  { "line 4", "'x'", "not a number" });
+  ExpectReadError(WriteFile(folder / "quad.off", "OFF\n4 2 0\n" + vertices + "3 0 2 1\n4 0 1 2 3\n"),
+                  { "line 8", "face 1", "4 corners", "only triangles" });
+  ExpectReadError(WriteFile(folder / "range.off", "OFF\n4 1 0\n" + vertices + "3 0 1 4\n"),
+                  { "line 7", "face 0 corner 2", "vertex 4", "outside 0..3" });
+  ExpectReadError(WriteFile(folder / "nan.off", "OFF\n4 1 0\n0 0 0\n1 nan 0\n0 1 0\n0 0 1\n3 0 1 2\n"),
+                  { "line 4", "vertex 1", "non-finite" });
+  ExpectReadError(WriteFile(folder / "short.off", "OFF\n4 2 0\n" + vertices + "3 0 1 2\n"),
+                  { "ends after 1 of 2 faces" });
+  ExpectReadError(WriteFile(folder / "vertex.off", "OFF\n4 1 0\n0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n"),
+                  { "line 3", "vertex 0", "expected 'x y z'" });
+  ExpectReadError(WriteFile(folder / "header.off", "PLY\n4 1 0\n"), { "line 1", "does not begin with 'OFF'" });
+  ExpectReadError(WriteFile(folder / "four.off", "4OFF\n4 1 0\n"), { "line 1", "4OFF", "not supported" });
+  ExpectReadError(WriteFile(folder / "binary.off", "OFF BINARY\n"), { "binary OFF" });
+  ExpectReadError(WriteFile(folder / "counts.off", "OFF\n4\n"), { "line 2", "counts" });
+  ExpectReadError(WriteFile(folder / "nofaces.off", "OFF\n4 0 0\n" + vertices), { "no faces" });
+  ExpectReadError(WriteFile(folder / "empty.off", ""), { "empty" });
+}
+
+TEST(SurfaceIO, RefusesWhatIsNotATriangleSurface)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_NotTriangles");
+  ExpectReadError(WriteFile(folder / "quad.ply", TetrahedronPLY("4 1 2 3 0")), { "polygon 3", "4 corners" });
+  ExpectReadError(WriteFile(folder / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"),
+                  { "polygon 0", "4 corners" });
+  ExpectReadError(WriteFile(folder / "line.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\nl 1 3\n"), { "1 line cell" });
+  ExpectReadError(WriteFile(folder / "quad.vtp", StripVTP("0 1 3 2", "4")), { "polygon 0", "4 corners" });
+  ExpectReadError(WriteFile(folder / "line.vtp", StripVTP("0 1 6", "3", "0 6")), { "1 line cell" });
+  ExpectReadError(WriteFile(folder / "range.vtp", StripVTP("0 1 9", "3")), { "polygon 0", "point 9", "7 points" });
+  ExpectReadError(WriteFile(folder / "points.obj", "v 0 0 0\nv 1 0 0\n"), { "no triangles" });
+}
+
+TEST(SurfaceIO, ReportsVTKErrorsWithoutPrinting)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_VTKErrors");
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  ExpectReadError(WriteFile(folder / "garbage.vtp", "hello"), { "XML" });
+  ExpectReadError(WriteFile(folder / "garbage.stl", "hello"), { "solid" });
+  ExpectReadError(WriteFile(folder / "garbage.ply", "hello"), { "not a PLY file" });
+  ExpectReadError(WriteFile(folder / "truncated.stl", std::string(84, '\0') + "xx"), {});
+  const std::string printed = ::testing::internal::GetCapturedStdout() + ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(printed, "");
+}
+
+TEST(SurfaceIO, FailedWriteLeavesNoFile)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_FailedWrites");
+  const TriangleSurface cube = foldfree::testing::Cube();
+  const std::string missingFolder = (folder / "missing" / "cube.vtp").string();
+  ExpectInputError([&]() { foldfree::WriteSurface(missingFolder, cube); }, missingFolder, { "does not exist" });
+  EXPECT_FALSE(std::filesystem::exists(folder / "missing"));
+
+  for (const char * name : { "nan.stl", "nan.vtp", "nan.off" })
+  {
+    TriangleSurface nan = cube;
+    nan.Vertices(5, 1) = std::nan("");
+    const std::string path = (folder / name).string();
+    ExpectInputError([&]() { foldfree::WriteSurface(path, nan); }, path, { "vertex 5", "non-finite" });
+  }
+  TriangleSurface outOfRange = cube;
+  outOfRange.Triangles(11, 2) = 8;
+  const std::string rangePath = (folder / "range.ply").string();
+  ExpectInputError(
+    [&]() { foldfree::WriteSurface(rangePath, outOfRange); }, rangePath, { "triangle 11 corner 2", "vertex 8" });
+  TriangleSurface badArray = cube;
+  badArray.PointData.push_back(NamedArray{ "Short", Eigen::MatrixXd::Zero(7, 1) });
+  const std::string arrayPath = (folder / "array.vtp").string();
+  ExpectInputError([&]() { foldfree::WriteSurface(arrayPath, badArray); }, arrayPath, { "'Short'", "7 rows" });
+  TriangleSurface twice = cube;
+  twice.CellData = { NamedArray{ "A", Eigen::MatrixXd::Zero(12, 1) }, NamedArray{ "A", Eigen::MatrixXd::Ones(12, 1) } };
+  ExpectInputError([&]() { foldfree::WriteSurface(arrayPath, twice); }, arrayPath, { "two cell arrays", "'A'" });
+  const std::string unknown = (folder / "cube.xyz").string();
+  ExpectInputError([&]() { foldfree::WriteSurface(unknown, cube); }, unknown, { "'.xyz'", ".vtp" });
+  // A folder where the file should go: written, then the rename fails, and the temporary file goes.
+  std::filesystem::create_directory(folder / "taken.vtp");
+  const std::string taken = (folder / "taken.vtp").string();
+  ExpectInputError([&]() { foldfree::WriteSurface(taken, cube); }, taken, {});
+  EXPECT_TRUE(std::filesystem::is_empty(folder / "taken.vtp"));
+  EXPECT_EQ(FilesIn(folder), std::vector<std::string>{ "taken.vtp" });
+}
+
+TEST(SurfaceIO, WriteReplacesAnExistingFile)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_Replace");
+  const std::string path = (folder / "surface.vtp").string();
+  foldfree::WriteSurface(path, foldfree::testing::Cube());
+  const TriangleSurface sphere = foldfree::testing::UVSphere(5, 7);
+  foldfree::WriteSurface(path, sphere);
+  EXPECT_EQ(foldfree::ReadSurface(path).Vertices, sphere.Vertices);
+  EXPECT_EQ(FilesIn(folder), std::vector<std::string>{ "surface.vtp" });
+}
