@@ -17,7 +17,11 @@
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -103,6 +107,42 @@ ReadVTU(const std::string & path)
   return mesh;
 }
 
+// tetgenio's loaders print "Opening <file>." on standard output, which belongs to the caller (a command may write
+// its results there); this keeps file descriptor 1 on /dev/null while they run.
+class SilencedStandardOutput
+{
+public:
+  SilencedStandardOutput()
+  {
+    std::fflush(stdout);
+    m_Saved = dup(STDOUT_FILENO);
+    const int null = open("/dev/null", O_WRONLY);
+    if (m_Saved >= 0 && null >= 0)
+    {
+      dup2(null, STDOUT_FILENO);
+    }
+    if (null >= 0)
+    {
+      close(null);
+    }
+  }
+  ~SilencedStandardOutput()
+  {
+    std::fflush(stdout);
+    if (m_Saved >= 0)
+    {
+      dup2(m_Saved, STDOUT_FILENO);
+      close(m_Saved);
+    }
+  }
+  SilencedStandardOutput(const SilencedStandardOutput &) = delete;
+  SilencedStandardOutput &
+  operator=(const SilencedStandardOutput &) = delete;
+
+private:
+  int m_Saved{ -1 };
+};
+
 TetrahedralMesh
 ReadNodeEle(const std::string & path)
 {
@@ -116,11 +156,18 @@ ReadNodeEle(const std::string & path)
   const std::string baseName = base.string();
   std::vector<char> name(baseName.begin(), baseName.end());
   name.push_back('\0');
-  if (!io.load_node(name.data()) || io.numberofpoints == 0)
+  bool nodesRead = false;
+  bool tetrahedraRead = false;
+  {
+    const SilencedStandardOutput silenced;
+    nodesRead = io.load_node(name.data()) && io.numberofpoints > 0;
+    tetrahedraRead = nodesRead && io.load_tet(name.data()) && io.numberoftetrahedra > 0;
+  }
+  if (!nodesRead)
   {
     throw InputError(nodePath + ": not a readable TetGen .node file");
   }
-  if (!io.load_tet(name.data()) || io.numberoftetrahedra == 0)
+  if (!tetrahedraRead)
   {
     throw InputError(elePath + ": not a readable TetGen .ele file (or no tetrahedra)");
   }

@@ -133,6 +133,11 @@ Tetrahedralize(const std::vector<TriangleSurface> & surfaces,
     throw InputError("radius-edge ratio " + Number(options.RadiusEdgeRatio) +
                      ": must be at least 1.1 (TetGen's limit), or 0 for no quality refinement");
   }
+  if (!(options.MinimumDihedralAngle >= 0.0 && options.MinimumDihedralAngle <= 25.0))
+  {
+    throw InputError("minimum dihedral angle " + Number(options.MinimumDihedralAngle) +
+                     ": must lie in [0, 25] degrees (TetGen's refinement does not end for much larger targets)");
+  }
   if (!(options.MaximumVolume >= 0.0) || !std::isfinite(options.MaximumVolume))
   {
     throw InputError("maximum tetrahedron volume " + Number(options.MaximumVolume) + ": must be >= 0 (0: no limit)");

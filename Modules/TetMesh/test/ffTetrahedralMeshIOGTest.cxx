@@ -172,7 +172,10 @@ TEST(TetrahedralMeshIO, ReadsTetGenNodeEleWithoutAttributesAsOneRegion)
   const auto directory = TestOutputDirectory("TetrahedralMeshIO_NodeEleNoRegion");
   WriteText(directory / "pair.node", NodeText);
   WriteText(directory / "pair.ele", "2 4 0\n1 1 2 3 4\n2 2 3 4 5\n");
+  // tetgenio's loaders announce every file on standard output; a command's output must not get that.
+  ::testing::internal::CaptureStdout();
   const TetrahedralMesh mesh = ReadTetrahedralMesh((directory / "pair.node").string());
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
   EXPECT_EQ(mesh.Regions.size(), 0);
   EXPECT_EQ(RegionOf(mesh, 1), 1);
 }

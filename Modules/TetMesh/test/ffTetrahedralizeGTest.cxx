@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -135,6 +138,49 @@ TEST(Tetrahedralize, MaximumVolumeBoundsEveryTetrahedron)
     EXPECT_NE(report.Switches.find("a"), std::string::npos) << report.Switches;
     previous = mesh.Tetrahedra.rows();
   }
+}
+
+TEST(Tetrahedralize, MinimumDihedralAngleRefinesSlivers)
+{
+  // Side 80 and a volume limit of 100 (the randomized deformation box): the dihedral-angle target adds points where
+  // the radius-edge ratio alone leaves flat tetrahedra, so the worst shape (volume / longest edge^3) improves.
+  const TriangleSurface box = MakeBox(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(80.0));
+  const auto worstShape = [](const TetrahedralMesh & mesh)
+  {
+    const Eigen::VectorXd volumes = SignedVolumes(mesh.Vertices, mesh.Tetrahedra);
+    double worst = std::numeric_limits<double>::infinity();
+    for (Eigen::Index t = 0; t < volumes.size(); ++t)
+    {
+      double longest = 0.0;
+      for (int a = 0; a < 4; ++a)
+      {
+        for (int b = a + 1; b < 4; ++b)
+        {
+          longest = std::max(
+            longest, (mesh.Vertices.row(mesh.Tetrahedra(t, a)) - mesh.Vertices.row(mesh.Tetrahedra(t, b))).norm());
+        }
+      }
+      worst = std::min(worst, volumes(t) / (longest * longest * longest));
+    }
+    return worst;
+  };
+  TetrahedralizationOptions options;
+  options.MaximumVolume = 100.0;
+  TetrahedralizationReport plainReport;
+  const TetrahedralMesh plain = Tetrahedralize({ box }, options, "box", &plainReport);
+  options.MinimumDihedralAngle = 15.0;
+  TetrahedralizationReport angleReport;
+  const TetrahedralMesh refined = Tetrahedralize({ box }, options, "box", &angleReport);
+  EXPECT_EQ(plainReport.Switches.find('/'), std::string::npos) << plainReport.Switches;
+  EXPECT_NE(angleReport.Switches.find("q1.5/15"), std::string::npos) << angleReport.Switches;
+  EXPECT_GT(refined.Tetrahedra.rows(), plain.Tetrahedra.rows());
+  EXPECT_GT(worstShape(refined), worstShape(plain));
+  EXPECT_NEAR(SignedVolumes(refined.Vertices, refined.Tetrahedra).sum(), 80.0 * 80.0 * 80.0, 1e-6 * 80.0 * 80.0 * 80.0);
+  std::cout << "box 80, a100: " << plain.Tetrahedra.rows() << " tetrahedra, worst shape " << worstShape(plain) / 0.11785
+            << " of a regular tetrahedron's; with -q1.5/15: " << refined.Tetrahedra.rows() << ", "
+            << worstShape(refined) / 0.11785 << std::endl;
+  options.MinimumDihedralAngle = 40.0;
+  EXPECT_THROW(Tetrahedralize({ box }, options, "box"), InputError);
 }
 
 TEST(Tetrahedralize, NoQualityRefinementStillFillsTheBox)
