@@ -378,13 +378,20 @@ protected:
   {
     return (m_Directory / name).string();
   }
+  /** --mesh `mesh` --landmarks `landmarks` --output out.vtu, then `extra`. */
+  std::vector<std::string>
+  Args(const std::string & mesh, const std::string & landmarks, const std::vector<std::string> & extra = {}) const
+  {
+    std::vector<std::string> args{ "--mesh", Path(mesh), "--landmarks", Path(landmarks), "--output", Path("out.vtu") };
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
   fs::path m_Directory;
 };
 
 TEST_F(TetWarpBadInput, TheCubeItselfWorks)
 {
-  const CommandRun run =
-    RunTetWarp({ "--mesh", Path("cube.off"), "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu"), "-q" });
+  const CommandRun run = RunTetWarp(Args("cube.off", "pairs.csv", { "-q" }));
   ASSERT_EQ(run.Code, 0) << run.Err;
   const foldfree::TetrahedralMesh mesh = foldfree::ReadTetrahedralMesh(Path("out.vtu"));
   // Four corners fixed, the centre moved by (1, 0.5, 0): corners stay exactly, up to the tolerance.
@@ -394,8 +401,7 @@ TEST_F(TetWarpBadInput, TheCubeItselfWorks)
 
 TEST_F(TetWarpBadInput, MissingMeshFile)
 {
-  const CommandRun run =
-    RunTetWarp({ "--mesh", Path("absent.off"), "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu") });
+  const CommandRun run = RunTetWarp(Args("absent.off", "pairs.csv"));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("absent.off"), std::string::npos) << run.Err;
   EXPECT_TRUE(NoEntries(m_Directory, { "cube.off", "pairs.csv" }));
@@ -404,14 +410,7 @@ TEST_F(TetWarpBadInput, MissingMeshFile)
 TEST_F(TetWarpBadInput, OpenSurfaceIsRefusedNamingTheFile)
 {
   WriteText(m_Directory / "open.off", CubeOFF(true));
-  const CommandRun run = RunTetWarp({ "--mesh",
-                                      Path("open.off"),
-                                      "--landmarks",
-                                      Path("pairs.csv"),
-                                      "--output",
-                                      Path("out.vtu"),
-                                      "--report",
-                                      Path("report.json") });
+  const CommandRun run = RunTetWarp(Args("open.off", "pairs.csv", { "--report", Path("report.json") }));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("open.off"), std::string::npos) << run.Err;
   EXPECT_NE(run.Err.find("not closed"), std::string::npos) << run.Err;
@@ -446,8 +445,7 @@ TEST_F(TetWarpBadInput, SelfIntersectingSurfaceIsRefused)
     }
   }
   WriteText(m_Directory / "two.off", text);
-  const CommandRun run =
-    RunTetWarp({ "--mesh", Path("two.off"), "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu") });
+  const CommandRun run = RunTetWarp(Args("two.off", "pairs.csv"));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("intersect"), std::string::npos) << run.Err;
   EXPECT_FALSE(fs::exists(Path("out.vtu")));
@@ -475,8 +473,7 @@ TEST_F(TetWarpBadInput, CoincidentLandmarks)
   WriteText(m_Directory / "same.csv",
             "fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z\n0,0,0,0,0,0\n10,0,0,10,0,0\n0,10,0,0,10,0\n"
             "0,0,10,0,0,10\n0,0,10,1,1,9\n");
-  const CommandRun run =
-    RunTetWarp({ "--mesh", Path("cube.off"), "--landmarks", Path("same.csv"), "--output", Path("out.vtu") });
+  const CommandRun run = RunTetWarp(Args("cube.off", "same.csv"));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("coincid"), std::string::npos) << run.Err;
   EXPECT_FALSE(fs::exists(Path("out.vtu")));
@@ -485,15 +482,11 @@ TEST_F(TetWarpBadInput, CoincidentLandmarks)
 TEST_F(TetWarpBadInput, ExistingOutputIsNotOverwrittenWithoutForce)
 {
   WriteText(m_Directory / "out.vtu", "mine");
-  const CommandRun run =
-    RunTetWarp({ "--mesh", Path("cube.off"), "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu") });
+  const CommandRun run = RunTetWarp(Args("cube.off", "pairs.csv"));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("--force"), std::string::npos) << run.Err;
   EXPECT_EQ(foldfree::testing::ReadText(m_Directory / "out.vtu"), "mine");
-  EXPECT_EQ(RunTetWarp(
-              { "--mesh", Path("cube.off"), "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu"), "-f", "-q" })
-              .Code,
-            0);
+  EXPECT_EQ(RunTetWarp(Args("cube.off", "pairs.csv", { "-f", "-q" })).Code, 0);
   EXPECT_NE(foldfree::testing::ReadText(m_Directory / "out.vtu"), "mine");
 }
 
@@ -503,14 +496,7 @@ TEST_F(TetWarpBadInput, WrongOutputExtensionsBeforeAnyWork)
     RunTetWarp({ "--mesh", Path("cube.off"), "--landmarks", Path("pairs.csv"), "--output", Path("out.stl") });
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find(".vtu"), std::string::npos) << run.Err;
-  run = RunTetWarp({ "--mesh",
-                     Path("cube.off"),
-                     "--landmarks",
-                     Path("pairs.csv"),
-                     "--output",
-                     Path("out.vtu"),
-                     "--surfaces",
-                     Path("walls.nii") });
+  run = RunTetWarp(Args("cube.off", "pairs.csv", { "--surfaces", Path("walls.nii") }));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("--surfaces"), std::string::npos) << run.Err;
   EXPECT_TRUE(NoEntries(m_Directory, { "cube.off", "pairs.csv" }));
@@ -518,14 +504,7 @@ TEST_F(TetWarpBadInput, WrongOutputExtensionsBeforeAnyWork)
 
 TEST_F(TetWarpBadInput, UnwritableOutputFolderLeavesNothing)
 {
-  const CommandRun run = RunTetWarp({ "--mesh",
-                                      Path("cube.off"),
-                                      "--landmarks",
-                                      Path("pairs.csv"),
-                                      "--output",
-                                      Path("out.vtu"),
-                                      "--report",
-                                      Path("missing/report.json") });
+  const CommandRun run = RunTetWarp(Args("cube.off", "pairs.csv", { "--report", Path("missing/report.json") }));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("report.json"), std::string::npos) << run.Err;
   EXPECT_TRUE(NoEntries(m_Directory, { "cube.off", "pairs.csv" }));
@@ -533,18 +512,10 @@ TEST_F(TetWarpBadInput, UnwritableOutputFolderLeavesNothing)
 
 TEST_F(TetWarpBadInput, InvalidKernelAndTetGenSwitches)
 {
-  CommandRun run = RunTetWarp(
-    { "--mesh", Path("cube.off"), "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu"), "-k", "gaussian:-1" });
+  CommandRun run = RunTetWarp(Args("cube.off", "pairs.csv", { "-k", "gaussian:-1" }));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("--kernel"), std::string::npos) << run.Err;
-  run = RunTetWarp({ "--mesh",
-                     Path("cube.off"),
-                     "--landmarks",
-                     Path("pairs.csv"),
-                     "--output",
-                     Path("out.vtu"),
-                     "--radius-edge-ratio",
-                     "0.5" });
+  run = RunTetWarp(Args("cube.off", "pairs.csv", { "--radius-edge-ratio", "0.5" }));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("1.1"), std::string::npos) << run.Err;
   EXPECT_FALSE(fs::exists(Path("out.vtu")));
@@ -561,8 +532,7 @@ TEST_F(TetWarpBadInput, NonTetrahedralVTU)
             "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">8</DataArray>\n"
             "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">12</DataArray></Cells>\n"
             "</Piece></UnstructuredGrid></VTKFile>\n");
-  const CommandRun run =
-    RunTetWarp({ "--mesh", Path("hex.vtu"), "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu") });
+  const CommandRun run = RunTetWarp(Args("hex.vtu", "pairs.csv"));
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
   EXPECT_NE(run.Err.find("hex.vtu"), std::string::npos) << run.Err;
   EXPECT_NE(run.Err.find("not a tetrahedron"), std::string::npos) << run.Err;
@@ -574,16 +544,7 @@ TEST_F(TetWarpBadInput, UsageErrorsAndHelp)
   EXPECT_EQ(RunTetWarp({ "--landmarks", Path("pairs.csv"), "--output", Path("out.vtu") }).Code, foldfree::ExitUsage);
   EXPECT_EQ(RunTetWarp({ "--mesh", Path("cube.off"), "--output", Path("out.vtu") }).Code, foldfree::ExitUsage);
   EXPECT_EQ(RunTetWarp({ "--mesh", Path("cube.off"), "--landmarks", Path("pairs.csv") }).Code, foldfree::ExitUsage);
-  EXPECT_EQ(RunTetWarp({ "--mesh",
-                         Path("cube.off"),
-                         "--landmarks",
-                         Path("pairs.csv"),
-                         "--output",
-                         Path("out.vtu"),
-                         "--domain",
-                         "inside-out" })
-              .Code,
-            foldfree::ExitUsage);
+  EXPECT_EQ(RunTetWarp(Args("cube.off", "pairs.csv", { "--domain", "inside-out" })).Code, foldfree::ExitUsage);
   const CommandRun help = RunTetWarp({ "--help" });
   EXPECT_EQ(help.Code, 0);
   for (const char * option : { "--mesh",
