@@ -16,6 +16,12 @@ if(FOLDFREE_MODULE_Registration)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Registration)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_REGISTRATION)
 endif()
+# isosurface reads images with ITK and hands them to the Visualization module.
+if(FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  target_sources(FoldFreeApplications PRIVATE src/ffIsosurfaceCommand.cxx src/ffWarpSnapshots.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Visualization)
+  target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_VISUALIZATION)
+endif()
 # tetwarp needs TetMesh (TetGen, VTK, and ITK for the mesh filter).
 if(FOLDFREE_MODULE_TetMesh)
   target_sources(FoldFreeApplications PRIVATE src/ffTetWarpCommand.cxx)

@@ -199,18 +199,30 @@ function(foldfree_target_defaults target)
 endfunction()
 
 #[[
-foldfree_add_gtest_driver(<Module> [NAME <Part>] SOURCES <files> [LIBRARIES <targets>])
+foldfree_add_gtest_driver(<Module> [NAME <Part>] [NEEDS_DISPLAY] SOURCES <files> [LIBRARIES <targets>])
 
 A GoogleTest driver FoldFree<Module><Part>GTestDriver, every test registered with CTest under the module's label
 so that `ctest -L <Module>` runs them. A module whose tests include heavy headers (ITK) splits them into parts, so
-that one part is rebuilt without the others. (gtest_discover_tests writes property values into its generated file
+that one part is rebuilt without the others.
+NEEDS_DISPLAY: the tests render offscreen, which needs an X display here; they run under xvfb-run where it is
+installed (Testing/xvfb-run-test.sh, as the driver's emulator, which gtest_discover_tests honours), one at a time
+(RESOURCE_LOCK xvfb: two xvfb-run started at once can pick the same server number). (gtest_discover_tests writes property values into its generated file
 unquoted, so a test gets one label here; end-to-end tests of the command add their own.)
 #]]
 function(foldfree_add_gtest_driver module)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "NAME" "SOURCES;LIBRARIES")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "NEEDS_DISPLAY" "NAME" "SOURCES;LIBRARIES")
   set(driver FoldFree${module}${arg_NAME}GTestDriver)
   add_executable(${driver} ${arg_SOURCES})
   foldfree_target_defaults(${driver})
   target_link_libraries(${driver} PRIVATE ${arg_LIBRARIES} FoldFree::Testing GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${driver} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${module})
+  if(arg_NEEDS_DISPLAY)
+    find_program(FOLDFREE_XVFB_RUN xvfb-run)
+    if(FOLDFREE_XVFB_RUN)
+      set_target_properties(${driver} PROPERTIES
+        CROSSCOMPILING_EMULATOR "bash;${PROJECT_SOURCE_DIR}/Testing/xvfb-run-test.sh")
+    endif()
+    gtest_discover_tests(${driver} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${module} RESOURCE_LOCK xvfb)
+  else()
+    gtest_discover_tests(${driver} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${module})
+  endif()
 endfunction()

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The main job: warp the Colin27 brain (Debian mricron-data) onto the bundled Slicer landmarks, in which two
 # landmarks 20 mm apart swap places (ITK's thin-plate spline folds ~6,000 voxels there; FoldFree folds none).
+# Pictures of the result (slices with the det J map and the landmarks, the surface coloured by det J) go to
+# OUTPUT_DIR/snapshots.
 # Usage: warp-colin27.sh [BUILD_DIR [OUTPUT_DIR]]   (defaults: build, BUILD_DIR/colin27-warp)
 set -euo pipefail
 checkout="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -16,9 +18,15 @@ if [[ -z "${colin27}" ]]; then
   echo "warp-colin27.sh: ch2.nii.gz not found; install the Debian package mricron-data" >&2
   exit 1
 fi
-mkdir -p "${output}"
+mkdir -p "${output}/snapshots"
+# The pictures need an X display; on a server (no DISPLAY) the command runs under xvfb-run, which the install script
+# installs.
+launcher=()
+if [[ -z "${DISPLAY:-}" ]] && command -v xvfb-run >/dev/null; then
+  launcher=(xvfb-run -a -s "-screen 0 1280x1024x24 -nolisten tcp")
+fi
 # --force: this folder belongs to the script; re-running replaces its own earlier results.
-"${foldfree}" warp \
+"${launcher[@]}" "${foldfree}" warp \
   --moving "${colin27}" \
   --fixed-landmarks "${checkout}/Data/Landmarks/colin27-fixed.fcsv" \
   --moving-landmarks "${checkout}/Data/Landmarks/colin27-moving.fcsv" \
@@ -27,5 +35,6 @@ mkdir -p "${output}"
   --jacobian "${output}/jacobian-determinant.nii.gz" \
   --transform "${output}/transform.json" \
   --report "${output}/report.json" \
+  --snapshots "${output}/snapshots" \
   --force
 echo "outputs in ${output}/"

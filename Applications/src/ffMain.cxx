@@ -10,6 +10,9 @@
 #ifdef FOLDFREE_HAS_TETMESH
 #  include "ffTetWarpCommand.h"
 #endif
+#ifdef FOLDFREE_HAS_VISUALIZATION
+#  include "ffIsosurfaceCommand.h"
+#endif
 
 #include <cstring>
 #include <iostream>
@@ -30,6 +33,11 @@ constexpr Subcommand Subcommands[] = {
   { "warp", foldfree::RunWarpCommand, "warp an image onto landmarks without folding (det J > 0 at every voxel)" },
   { "transform-points", foldfree::RunTransformPointsCommand, "map points through a saved transform or its inverse" },
   { "jacobian", foldfree::RunJacobianCommand, "det J, folded voxels and SDlogJ of any displacement field" },
+#endif
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  { "isosurface",
+    foldfree::RunIsosurfaceCommand,
+    "surface of a label or threshold, its topology and self-intersections" },
 #endif
 #ifdef FOLDFREE_HAS_TETMESH
   { "tetwarp", foldfree::RunTetWarpCommand, "tetrahedralize (TetGen) and deform a tet mesh without inverting a tet" },

@@ -4,7 +4,9 @@
 #include "ffCommandLine.h"
 #include "ffImageCommandSupport.h"
 #include "ffImageIO.h"
+#include "ffFileExtension.h"
 #include "ffInputError.h"
+#include "ffScalarVolumeFromImage.h"
 #include "ffSurfaceChecks.h"
 #include "ffSurfaceIO.h"
 #include "ffTetrahedralMeshIO.h"
@@ -125,25 +127,7 @@ ReadInputMesh(const TetWarpSettings & settings, std::ostream & out)
                        "-D; a label map for a tetrahedral mesh must be 3-D");
     }
     const ImageType::Pointer image = ReadImage<ImageType>(settings.LabelImage, "--label-image");
-    ScalarVolume volume;
-    const auto region = image->GetLargestPossibleRegion();
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      volume.Size[d] = static_cast<int>(region.GetSize(d));
-      volume.Spacing(d) = image->GetSpacing()[d];
-      for (unsigned int c = 0; c < 3; ++c)
-      {
-        volume.Direction(d, c) = image->GetDirection()(d, c);
-      }
-    }
-    // Physical position of the first voxel of the buffer (its index need not be 0).
-    ImageType::PointType first;
-    image->TransformIndexToPhysicalPoint(region.GetIndex(), first);
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      volume.Origin(d) = first[d];
-    }
-    volume.Values.assign(image->GetBufferPointer(), image->GetBufferPointer() + region.GetNumberOfPixels());
+    const ScalarVolume volume = ScalarVolumeFromImage(image.GetPointer());
     std::ostringstream description;
     description << "--label-image '" << settings.LabelImage << "' label " << settings.Label;
     source = description.str();
@@ -595,12 +579,6 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
           CheckOutputPath(outputs[k], settings.Force, options[k]);
         }
       }
-      const auto extension = [](const std::string & path)
-      {
-        std::string text = std::filesystem::path(path).extension().string();
-        std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        return text;
-      };
       for (std::size_t k = 0; k < outputs.size(); ++k)
       {
         const std::string & path = outputs[k];
@@ -608,7 +586,7 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
         {
           continue;
         }
-        const std::string type = extension(path);
+        const std::string type = LowerCaseExtension(path);
         const bool surface = options[k] == "--surfaces";
         const bool valid = surface
                              ? (type == ".vtp" || type == ".stl" || type == ".ply" || type == ".obj" || type == ".off")

@@ -7,6 +7,10 @@
 #include "ffInputError.h"
 #include "ffLandmarkFileIO.h"
 #include "ffVersion.h"
+#ifdef FOLDFREE_HAS_VISUALIZATION
+#  include "ffScalarVolumeFromImage.h"
+#  include "ffWarpSnapshots.h"
+#endif
 
 #include "itkBSplineInterpolateImageFunction.h"
 #include "itkFoldoverFreeLandmarkWarpImageFilter.h"
@@ -21,6 +25,7 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <limits>
 #include <iomanip>
 #include <memory>
 #include <optional>
@@ -42,6 +47,8 @@ struct WarpSettings
   std::string Jacobian;
   std::string Transform;
   std::string Report;
+  std::string Snapshots;
+  double SnapshotThreshold{ std::numeric_limits<double>::quiet_NaN() };
   std::string Kernel{ "biharmonic" };
   std::string Interpolation{ "linear" };
   std::optional<double> Tolerance;
@@ -289,6 +296,26 @@ RunWarp(const WarpSettings & settings,
                         { "inverse", inverseSeconds },
                         { "write", writeSeconds },
                         { "total", SecondsSince(start) } };
+  std::vector<std::string> snapshots;
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if (!settings.Snapshots.empty())
+  {
+    if constexpr (VDimension == 3)
+    {
+      const auto snapshotStart = Clock::now();
+      WarpSnapshotOptions snapshotOptions;
+      snapshotOptions.Threshold = settings.SnapshotThreshold;
+      snapshots = WriteWarpSnapshots(settings.Snapshots,
+                                     ScalarVolumeFromImage(filter->GetOutput()),
+                                     ScalarVolumeFromImage(filter->GetJacobianDeterminantImage()),
+                                     landmarks.Fixed,
+                                     snapshotOptions,
+                                     staged);
+      report["seconds"]["snapshots"] = SecondsSince(snapshotStart);
+    }
+  }
+  report["outputs"]["snapshots"] = snapshots;
+#endif
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
@@ -320,6 +347,10 @@ RunWarp(const WarpSettings & settings,
   listed("Jacobian determinant  ", settings.Jacobian);
   listed("transform             ", settings.Transform);
   listed("report                ", settings.Report);
+  for (const std::string & snapshot : snapshots)
+  {
+    listed("picture               ", snapshot);
+  }
   if (!filter->GetConverged())
   {
     err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
@@ -375,6 +406,17 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   app.add_option("-t,--transform",
                  settings.Transform,
                  "Save the map itself (JSON, Documentation/TransformFile.md) for foldfree transform-points");
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  app.add_option(
+    "--snapshots",
+    settings.Snapshots,
+    "Write pictures of the result into this existing folder (3-D): slice-{axial,coronal,sagittal}.png (the "
+    "warped image, det J in colour, folded voxels highlighted, the landmarks) and "
+    "surface-{left,superior}.png (its isosurface coloured by det J); needs an X display (xvfb-run -a)");
+  app.add_option("--snapshot-threshold",
+                 settings.SnapshotThreshold,
+                 "Isosurface value for the surface pictures (default: the mean of the non-zero voxels)");
+#endif
   app.add_option("-r,--report",
                  settings.Report,
                  "JSON report: iterations, delta per step, landmark residuals, det J, "
@@ -442,6 +484,12 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
       checkOutput(settings.Jacobian, "--jacobian");
       checkOutput(settings.Transform, "--transform");
       checkOutput(settings.Report, "--report");
+#ifdef FOLDFREE_HAS_VISUALIZATION
+      if (!settings.Snapshots.empty())
+      {
+        CheckSnapshotFolder(settings.Snapshots, settings.Force);
+      }
+#endif
       CheckDistinctPaths({ settings.Moving, settings.Reference },
                          { settings.Output,
                            settings.DisplacementField,
@@ -465,6 +513,11 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
       }
 
       const ImageInformation moving = ReadImageInformation(settings.Moving, "--moving");
+      if (!settings.Snapshots.empty() && moving.Dimension != 3)
+      {
+        throw InputError("--snapshots: pictures are drawn of 3-D warps; '" + settings.Moving + "' is " +
+                         std::to_string(moving.Dimension) + "-D");
+      }
       const ImageInformation reference =
         settings.Reference.empty() ? moving : ReadImageInformation(settings.Reference, "--reference");
       if (reference.Dimension != moving.Dimension)

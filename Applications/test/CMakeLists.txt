@@ -10,6 +10,12 @@ if(FOLDFREE_MODULE_Registration)
     SOURCES ffTransformPointsCommandGTest.cxx ffJacobianCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 endif()
+if(FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  # The picture test needs an X display.
+  foldfree_add_gtest_driver(Applications NAME Isosurface NEEDS_DISPLAY
+    SOURCES ffIsosurfaceCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+endif()
 if(FOLDFREE_MODULE_TetMesh)
   foldfree_add_gtest_driver(Applications NAME TetWarp
     SOURCES ffTetWarpCommandGTest.cxx
@@ -30,7 +36,8 @@ if(FOLDFREE_MODULE_Registration)
   add_test(NAME foldfree.MainJobColin27
     COMMAND bash ${PROJECT_SOURCE_DIR}/Applications/Scripts/warp-colin27.sh ${PROJECT_BINARY_DIR}
             ${PROJECT_BINARY_DIR}/Testing/Temporary/MainJobColin27)
+  # It writes pictures through xvfb-run (see the script): one xvfb-run at a time.
   set_tests_properties(foldfree.MainJobColin27 PROPERTIES
     PASS_REGULAR_EXPRESSION "converged after [0-9]+ iterations.*folded voxels 0.*outputs in"
-    LABELS "Applications;e2e")
+    LABELS "Applications;e2e" RESOURCE_LOCK xvfb)
 endif()

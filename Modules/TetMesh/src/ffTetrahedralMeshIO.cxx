@@ -1,5 +1,6 @@
 #include "ffTetrahedralMeshIO.h"
 
+#include "ffFileExtension.h"
 #include "ffInputError.h"
 
 #include <tetgen.h>
@@ -32,16 +33,6 @@ namespace foldfree
 {
 namespace
 {
-std::string
-LowerExtension(const std::string & path)
-{
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(),
-                 extension.end(),
-                 extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension;
-}
 
 void
 CheckReadable(const std::string & path)
@@ -237,14 +228,14 @@ CheckArrays(const std::string & path, const std::vector<NamedArray> & arrays, Ei
 bool
 IsTetrahedralMeshFile(const std::string & path)
 {
-  const std::string extension = LowerExtension(path);
+  const std::string extension = LowerCaseExtension(path);
   return extension == ".vtu" || extension == ".node" || extension == ".ele";
 }
 
 TetrahedralMesh
 ReadTetrahedralMesh(const std::string & path)
 {
-  const std::string extension = LowerExtension(path);
+  const std::string extension = LowerCaseExtension(path);
   TetrahedralMesh mesh;
   if (extension == ".vtu")
   {
@@ -268,7 +259,7 @@ WriteTetrahedralMesh(const std::string & path,
                      const std::vector<NamedArray> & pointData,
                      const std::vector<NamedArray> & cellData)
 {
-  if (LowerExtension(path) != ".vtu")
+  if (LowerCaseExtension(path) != ".vtu")
   {
     throw InputError(path + ": tetrahedral meshes are written as .vtu (VTK XML UnstructuredGrid)");
   }

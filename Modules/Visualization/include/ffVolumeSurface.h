@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace foldfree
@@ -23,6 +24,11 @@ struct ScalarVolume
   Eigen::Matrix3d Direction{ Eigen::Matrix3d::Identity() };
   std::vector<float> Values;
 };
+
+/** Checks the geometry of `volume`: a non-empty size whose product is the number of values, positive finite spacing,
+ * finite origin, a non-singular finite direction. Throws InputError beginning with `context`. */
+void
+ValidateScalarVolume(const ScalarVolume & volume, const std::string & context);
 
 /** The isosurface `Values == isovalue` (vtkFlyingEdges3D) in physical space, triangles oriented with outward
  * normals pointing towards values below the isovalue (so the region above it is enclosed), whatever the sign of

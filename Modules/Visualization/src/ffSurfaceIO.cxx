@@ -1,4 +1,5 @@
 #include "ffSurfaceIO.h"
+#include "ffFileExtension.h"
 #include "ffInputError.h"
 #include "ffSurfaceTextFiles.h"
 #include "ffSurfaceValidation.h"
@@ -54,11 +55,7 @@ enum class SurfaceFormat
 SurfaceFormat
 FormatOf(const std::string & path)
 {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(),
-                 extension.end(),
-                 extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = LowerCaseExtension(path);
   if (extension == ".off")
   {
     return SurfaceFormat::OFF;

@@ -26,22 +26,8 @@
 namespace foldfree
 {
 
-namespace
-{
-
-using detail::VTKMessages;
-
-std::string
-Number(double value)
-{
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
-
 void
-ValidateVolume(const ScalarVolume & volume, const std::string & context)
+ValidateScalarVolume(const ScalarVolume & volume, const std::string & context)
 {
   std::size_t voxels = 1;
   for (int d = 0; d < 3; ++d)
@@ -72,6 +58,27 @@ ValidateVolume(const ScalarVolume & volume, const std::string & context)
   {
     throw InputError(context + ": the direction matrix is singular");
   }
+}
+
+
+namespace
+{
+
+using detail::VTKMessages;
+
+std::string
+Number(double value)
+{
+  std::ostringstream text;
+  text.precision(17);
+  text << value;
+  return text.str();
+}
+
+void
+ValidateVolume(const ScalarVolume & volume, const std::string & context)
+{
+  ValidateScalarVolume(volume, context);
   const auto bad = std::find_if(volume.Values.begin(), volume.Values.end(), [](float v) { return !std::isfinite(v); });
   if (bad != volume.Values.end())
   {
