@@ -2,8 +2,10 @@
 // boundary pushed outward by landmarks, warped with nearest-neighbour interpolation by ITK's one-shot thin-plate
 // spline and by this project's foldover-free map. Marching cubes of a label map cannot self-intersect, so a fold of
 // the map shows in the warped label map as a change of topology (the fold reads the same stretch of the atlas two or
-// three times); and the unwarped surface, its vertices moved by the map, self-intersects where the map folds.
+// three times); and the unwarped surface, its vertices moved by the map, self-intersects where the map folds. The
+// second test compares the thesis's own one-shot method, a B-spline free-form deformation, on a single pushed point.
 #include "ffSurfaceChecks.h"
+#include "ffSurfaceRendering.h"
 #include "ffVolumeSurface.h"
 
 #include "itkDisplacementFieldJacobianAnalysis.h"
@@ -11,6 +13,7 @@
 
 #include "ffTestingHelpers.h"
 
+#include "itkBSplineTransform.h"
 #include "itkImageFileReader.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkNearestNeighborInterpolateImageFunction.h"
@@ -23,6 +26,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <vector>
@@ -37,13 +41,15 @@ using FilterType = itk::FoldoverFreeLandmarkWarpImageFilter<LabelImageType, Labe
 using FieldType = FilterType::DisplacementFieldType;
 using AnalysisType = itk::DisplacementFieldJacobianAnalysis<FieldType>;
 using TPSType = itk::ThinPlateSplineKernelTransform<double, Dimension>;
+using BSplineType = itk::BSplineTransform<double, Dimension, 3>;
 
 // aal.nii.txt: image value 1 is Precentral_L (AAL code 2001).
 constexpr unsigned char PrecentralL = 1;
 
-// The label map as a foldfree::ScalarVolume: same grid, origin at the first buffered index, values in buffer order.
+// An image as a foldfree::ScalarVolume: same grid, origin at the first buffered index, values in buffer order.
+template <typename TImage>
 foldfree::ScalarVolume
-ToScalarVolume(const LabelImageType * image)
+ToScalarVolume(const TImage * image)
 {
   const auto region = image->GetBufferedRegion();
   foldfree::ScalarVolume volume;
@@ -60,7 +66,7 @@ ToScalarVolume(const LabelImageType * image)
     }
   }
   volume.Values.reserve(region.GetNumberOfPixels());
-  for (itk::ImageRegionConstIterator<LabelImageType> it(image, region); !it.IsAtEnd(); ++it)
+  for (itk::ImageRegionConstIterator<TImage> it(image, region); !it.IsAtEnd(); ++it)
   {
     volume.Values.push_back(static_cast<float>(it.Get()));
   }
@@ -195,6 +201,57 @@ LateralBoundaryPoint(const LabelImageType * image, double z)
   best[0] += 0.5 * image->GetSpacing()[0];
   return best;
 }
+
+// The classic folding free-form deformation (Rueckert et al. 1999; thesis Sec. 4.4.1): a cubic B-spline transform
+// on a control grid of about `gridSpacing` mm over the image's voxel centres, all coefficients 0 except at the control
+// point nearest `at`, set so that T(at) = at - push exactly. ITK maps output points to input points, so the resampled
+// output shows the content of at - push at `at`.
+BSplineType::Pointer
+SingleControlPointFFD(const LabelImageType * image, double gridSpacing, const PointType & at, const VectorType & push)
+{
+  const auto region = image->GetLargestPossibleRegion();
+  BSplineType::PhysicalDimensionsType dimensions;
+  BSplineType::MeshSizeType mesh;
+  for (unsigned int d = 0; d < Dimension; ++d)
+  {
+    dimensions[d] = double(region.GetSize()[d] - 1) * image->GetSpacing()[d];
+    mesh[d] = std::max<itk::SizeValueType>(1, itk::SizeValueType(std::lround(dimensions[d] / gridSpacing)));
+  }
+  PointType origin;
+  image->TransformIndexToPhysicalPoint(region.GetIndex(), origin);
+  auto ffd = BSplineType::New();
+  ffd->SetTransformDomainOrigin(origin);
+  ffd->SetTransformDomainDirection(image->GetDirection());
+  ffd->SetTransformDomainPhysicalDimensions(dimensions);
+  ffd->SetTransformDomainMeshSize(mesh);
+  const auto * coefficients = ffd->GetCoefficientImages()[0].GetPointer();
+  const auto node = coefficients->TransformPhysicalPointToIndex(at);
+  const auto offset = static_cast<std::size_t>(coefficients->ComputeOffset(node));
+  const std::size_t perDimension = ffd->GetNumberOfParametersPerDimension();
+  // The node's weight at `at` (the tensor-product B-spline value), from a unit coefficient.
+  BSplineType::ParametersType parameters(ffd->GetNumberOfParameters());
+  parameters.Fill(0.0);
+  parameters[offset] = 1.0;
+  ffd->SetParametersByValue(parameters);
+  const double weight = ffd->TransformPoint(at)[0] - at[0];
+  for (unsigned int d = 0; d < Dimension; ++d)
+  {
+    parameters[offset + d * perDimension] = -push[d] / weight;
+  }
+  ffd->SetParametersByValue(parameters);
+  return ffd;
+}
+
+// Per-vertex det J: `jacobian` (on the output grid) trilinearly sampled at the surface's vertices.
+template <typename TImage>
+foldfree::RenderedSurface
+ColouredByJacobian(const foldfree::TriangleSurface & surface, const TImage * jacobian)
+{
+  foldfree::RenderedSurface rendered;
+  rendered.Surface = surface;
+  rendered.Scalars = foldfree::SampleVolume(ToScalarVolume(jacobian), surface.Vertices, 1.0);
+  return rendered;
+}
 } // namespace
 
 TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
@@ -286,7 +343,8 @@ TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
             << ffAnalysis->GetCentralDifferenceFoldedVoxels() << " folded, min "
             << ffAnalysis->GetMinimumJacobianDeterminant() << ")\n";
   // The same maps applied to the vertices of the unwarped surface: a folding map makes it self-intersect.
-  const foldfree::TriangleSurface surface = foldfree::ExtractLabelSurface(ToScalarVolume(labels), PrecentralL);
+  const foldfree::TriangleSurface surface =
+    foldfree::ExtractLabelSurface(ToScalarVolume(labels.GetPointer()), PrecentralL);
   const foldfree::SurfaceCheckReport tpsVertices = foldfree::CheckSurface(WarpVertices(surface, *tps));
   const foldfree::SurfaceCheckReport ffVertices =
     foldfree::CheckSurface(WarpVertices(surface, *filter->GetTransform()));
@@ -329,6 +387,162 @@ TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
       << "landmark " << k;
   }
   EXPECT_TRUE(foldFree.Closed);
+  EXPECT_EQ(foldFree.NonManifoldEdges, 0);
+  EXPECT_EQ(foldFree.SelfIntersectingPairs, 0);
+}
+
+// The thesis's own comparison (Sec. 4.4.1, Fig. 4-5): one boundary point pushed outward by a free-form deformation
+// with a single large B-spline coefficient, the classic way to fold a grid, against the foldover-free map on the same
+// single landmark. The FFD folds and its nearest-neighbour label map gains a handle; the foldover-free map's label map
+// keeps the components and the Euler characteristic of the unwarped surface.
+TEST(PrecentralFold, BSplineFreeFormDeformationFoldsTheSurfaceFoldoverFreeMapDoesNot)
+{
+  if (foldfree::testing::PackageFile("mricron-data", "aal.nii.gz").empty())
+  {
+    GTEST_SKIP() << "Debian package mricron-data (aal.nii.gz) is not installed";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const LabelImageType::Pointer labels = ReadCroppedPrecentral(15.0);
+  const foldfree::SurfaceCheckReport original = CheckLabelSurface(labels, "unwarped");
+
+  // The lateral boundary point at z = 40 (b1 of the test above) pushed 12 mm outward (+x, left), control points 10 mm
+  // apart. Scanned (z 30-60, spacing 6-10 mm, push 6-13 mm): at spacing 10 mm the FFD folds from a 10 mm push on, but
+  // its label map changes topology only from 12 mm (z 38, 40 and 42 alike: chi 4 -> 2; 13 mm: a third component).
+  const double gridSpacing = 10.0;
+  const PointType b = LateralBoundaryPoint(labels, 40.0);
+  VectorType push;
+  push.Fill(0.0);
+  push[0] = 12.0;
+  const PointType pushed = b + push;
+  std::cout << "b " << b << " pushed to " << pushed << ", control-point spacing " << gridSpacing << " mm\n";
+
+  // (a) The one-shot B-spline FFD, resampled with nearest neighbour.
+  const BSplineType::Pointer ffd = SingleControlPointFFD(labels, gridSpacing, pushed, push);
+  auto resample = itk::ResampleImageFilter<LabelImageType, LabelImageType>::New();
+  resample->SetInput(labels);
+  resample->SetTransform(ffd);
+  resample->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<LabelImageType, double>::New());
+  resample->UseReferenceImageOn();
+  resample->SetReferenceImage(labels);
+  resample->SetDefaultPixelValue(0);
+  resample->Update();
+  const foldfree::SurfaceCheckReport freeForm = CheckLabelSurface(resample->GetOutput(), "B-spline FFD");
+  auto toField = itk::TransformToDisplacementFieldFilter<FieldType, double>::New();
+  toField->SetTransform(ffd);
+  toField->SetReferenceImage(labels);
+  toField->UseReferenceImageOn();
+  toField->Update();
+  auto ffdAnalysis = AnalysisType::New();
+  ffdAnalysis->SetDisplacementField(toField->GetOutput());
+  ffdAnalysis->Update();
+  std::cout << "B-spline FFD: " << ffdAnalysis->GetCentralDifferenceFoldedVoxels() << " folded voxels, min det J "
+            << ffdAnalysis->GetMinimumJacobianDeterminant() << "\n";
+
+  // (b) The foldover-free map: fixed landmark b + p, moving landmark b (b's tissue appears at b + p), the crop's
+  // corners pinned.
+  Landmarks landmarks;
+  landmarks.Fixed = { pushed };
+  landmarks.Moving = { b };
+  const auto size = labels->GetLargestPossibleRegion().GetSize();
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    LabelImageType::IndexType index;
+    for (unsigned int d = 0; d < Dimension; ++d)
+    {
+      index[d] = (corner >> d) & 1 ? itk::IndexValueType(size[d]) - 1 : 0;
+    }
+    PointType x;
+    labels->TransformIndexToPhysicalPoint(index, x);
+    landmarks.Fixed.push_back(x);
+    landmarks.Moving.push_back(x);
+  }
+  auto filter = FilterType::New();
+  filter->SetMovingImage(labels);
+  filter->SetFixedLandmarks(landmarks.Fixed);
+  filter->SetMovingLandmarks(landmarks.Moving);
+  filter->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<LabelImageType, double>::New());
+  filter->Update();
+  const foldfree::SurfaceCheckReport foldFree = CheckLabelSurface(filter->GetOutput(), "FoldFree");
+  auto ffAnalysis = AnalysisType::New();
+  ffAnalysis->SetDisplacementField(filter->GetDisplacementField());
+  ffAnalysis->Update();
+  std::cout << "FoldFree: converged " << filter->GetConverged() << ", " << filter->GetIterations().size()
+            << " iterations, residual " << filter->GetResidual() << ", " << filter->GetFoldedVoxels()
+            << " folded voxels, min det J " << filter->GetMinimumJacobianDeterminant() << " (central differences "
+            << ffAnalysis->GetCentralDifferenceFoldedVoxels() << " folded, min "
+            << ffAnalysis->GetMinimumJacobianDeterminant() << ")\n";
+  const foldfree::TriangleSurface surface =
+    foldfree::ExtractLabelSurface(ToScalarVolume(labels.GetPointer()), PrecentralL);
+  const foldfree::SurfaceCheckReport ffdVertices = foldfree::CheckSurface(WarpVertices(surface, *ffd));
+  const foldfree::SurfaceCheckReport ffVertices =
+    foldfree::CheckSurface(WarpVertices(surface, *filter->GetTransform()));
+  std::cout << "vertices through the FFD: " << ffdVertices.SelfIntersectingPairs
+            << " self-intersecting pairs; through FoldFree: " << ffVertices.SelfIntersectingPairs << "\n";
+
+  // (c) Before/after pictures seen from the front, so that the lateral push shows in the outline; the warped ones
+  // coloured by det J (white 1, blue compressed, red stretched, magenta folded).
+  std::string reason;
+  if (foldfree::CanRenderOffscreen(reason))
+  {
+    const auto directory = foldfree::testing::TestOutputDirectory("PrecentralFold");
+    foldfree::SurfaceRenderingOptions options;
+    options.Camera = foldfree::CameraPreset::Anterior;
+    options.ScalarMinimum = 0.0;
+    options.ScalarMaximum = 2.0;
+    foldfree::RenderedSurface unwarped;
+    unwarped.Surface = surface;
+    foldfree::RenderSurfacesToPNG({ unwarped }, options, (directory / "precentral-original.png").string());
+    const foldfree::RenderedSurface freeFormPicture =
+      ColouredByJacobian(foldfree::ExtractLabelSurface(ToScalarVolume(resample->GetOutput()), PrecentralL),
+                         ffdAnalysis->GetJacobianDeterminantImage());
+    const foldfree::RenderedSurface foldFreePicture =
+      ColouredByJacobian(foldfree::ExtractLabelSurface(ToScalarVolume(filter->GetOutput()), PrecentralL),
+                         filter->GetJacobianDeterminantImage());
+    foldfree::RenderSurfacesToPNG({ freeFormPicture }, options, (directory / "precentral-ffd.png").string());
+    foldfree::RenderSurfacesToPNG({ foldFreePicture }, options, (directory / "precentral-foldfree.png").string());
+    std::cout << "det J at the surface vertices: FFD " << freeFormPicture.Scalars.minCoeff() << " to "
+              << freeFormPicture.Scalars.maxCoeff() << ", FoldFree " << foldFreePicture.Scalars.minCoeff() << " to "
+              << foldFreePicture.Scalars.maxCoeff() << "\n";
+    std::cout << "pictures in " << directory.string() << "\n";
+  }
+  else
+  {
+    std::cout << "pictures skipped: " << reason << "\n";
+  }
+  std::cout << "seconds " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << "\n";
+
+  RecordProperty("ffd_label_components", freeForm.Components);
+  RecordProperty("ffd_label_euler", static_cast<int>(freeForm.EulerCharacteristic));
+  RecordProperty("foldfree_label_components", foldFree.Components);
+  RecordProperty("foldfree_label_euler", static_cast<int>(foldFree.EulerCharacteristic));
+
+  ASSERT_TRUE(original.Closed);
+  EXPECT_EQ(original.SelfIntersectingPairs, 0);
+  EXPECT_LT(ffd->TransformPoint(pushed).EuclideanDistanceTo(b), 1e-6);
+
+  // The FFD folds the grid around the pushed point and the nearest-neighbour label map changes topology
+  // (measured: 2 components, chi 4 -> 2 components, chi 2: the fold re-reads the atlas and closes a handle).
+  EXPECT_GT(ffdAnalysis->GetCentralDifferenceFoldedVoxels(), 0u);
+  EXPECT_LT(ffdAnalysis->GetMinimumJacobianDeterminant(), 0.0);
+  EXPECT_TRUE(freeForm.Components != original.Components ||
+              freeForm.EulerCharacteristic != original.EulerCharacteristic || freeForm.NonManifoldEdges > 0);
+  // The unwarped surface's vertices moved by the FFD self-intersect (measured: 142 pairs).
+  EXPECT_GT(ffdVertices.SelfIntersectingPairs, 0);
+
+  // The foldover-free map reaches the landmark with det J > 0 everywhere, and its label map keeps the topology.
+  ASSERT_TRUE(filter->GetConverged()) << filter->GetStopReason();
+  EXPECT_EQ(filter->GetFoldedVoxels(), 0u);
+  EXPECT_GT(filter->GetMinimumJacobianDeterminant(), 0.0);
+  EXPECT_EQ(ffAnalysis->GetCentralDifferenceFoldedVoxels(), 0u);
+  EXPECT_EQ(ffVertices.SelfIntersectingPairs, 0);
+  for (std::size_t k = 0; k < landmarks.Fixed.size(); ++k)
+  {
+    EXPECT_LT(filter->GetTransform()->TransformPoint(landmarks.Fixed[k]).EuclideanDistanceTo(landmarks.Moving[k]), 1e-3)
+      << "landmark " << k;
+  }
+  EXPECT_TRUE(foldFree.Closed);
+  EXPECT_EQ(foldFree.Components, original.Components);
+  EXPECT_EQ(foldFree.EulerCharacteristic, original.EulerCharacteristic);
   EXPECT_EQ(foldFree.NonManifoldEdges, 0);
   EXPECT_EQ(foldFree.SelfIntersectingPairs, 0);
 }
