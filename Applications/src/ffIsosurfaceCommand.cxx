@@ -6,6 +6,7 @@
 #include "ffImageIO.h"
 #include "ffFileExtension.h"
 #include "ffInputError.h"
+#include "ffLandmarkFileIO.h"
 #include "ffScalarVolumeFromImage.h"
 #include "ffSurfaceChecks.h"
 #include "ffSurfaceIO.h"
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <optional>
@@ -37,6 +39,8 @@ struct IsosurfaceSettings
   unsigned int SmoothIterations{ 0 };
   std::string PNG;
   std::string ColorBy;
+  std::string Slices;
+  std::string Landmarks;
   std::string Camera{ "left" };
   std::string Size{ "800x600" };
   std::string Range;
@@ -135,6 +139,7 @@ RunIsosurface(const IsosurfaceSettings & settings, std::ostream & out)
   const double extractSeconds = SecondsSince(extractStart);
 
   Eigen::VectorXd scalars;
+  ScalarVolume colourVolume;
   if (!settings.ColorBy.empty())
   {
     const ImageInformation colourInformation = ReadImageInformation(settings.ColorBy, "--color-by");
@@ -143,7 +148,8 @@ RunIsosurface(const IsosurfaceSettings & settings, std::ostream & out)
       throw InputError("--color-by '" + settings.ColorBy + "' is not a 3-D scalar image");
     }
     const FloatImageType::Pointer colour = ReadImage<FloatImageType>(settings.ColorBy, "--color-by");
-    scalars = SampleVolume(ScalarVolumeFromImage(colour.GetPointer()), surface.Vertices, 0.0);
+    colourVolume = ScalarVolumeFromImage(colour.GetPointer());
+    scalars = SampleVolume(colourVolume, surface.Vertices, 0.0);
     surface.PointData.push_back(NamedArray{ std::filesystem::path(settings.ColorBy).stem().stem().string(), scalars });
   }
 
@@ -172,6 +178,43 @@ RunIsosurface(const IsosurfaceSettings & settings, std::ostream & out)
     renderSeconds = SecondsSince(renderStart);
   }
 
+  std::vector<std::string> slices;
+  if (!settings.Slices.empty())
+  {
+    PointMatrix<3> landmarks(0, 3);
+    if (!settings.Landmarks.empty())
+    {
+      landmarks = ReadLandmarkSet(settings.Landmarks).Points;
+    }
+    if (!settings.ColorBy.empty() &&
+        (colourVolume.Size != volume.Size || !colourVolume.Origin.isApprox(volume.Origin, 1e-6) ||
+         !colourVolume.Spacing.isApprox(volume.Spacing, 1e-6) ||
+         !colourVolume.Direction.isApprox(volume.Direction, 1e-6)))
+    {
+      throw InputError("--slices: the --color-by image '" + settings.ColorBy + "' lies on another grid than '" +
+                       settings.Image + "'; an overlay must share the image's grid");
+    }
+    const Eigen::RowVector3d centre = landmarks.rows() > 0 ? Eigen::RowVector3d(landmarks.colwise().mean())
+                                                           : Eigen::RowVector3d::Constant(std::nan(""));
+    const std::pair<SliceOrientation, const char *> views[] = { { SliceOrientation::Axial, "slice-axial.png" },
+                                                                { SliceOrientation::Coronal, "slice-coronal.png" },
+                                                                { SliceOrientation::Sagittal, "slice-sagittal.png" } };
+    for (const auto & [orientation, name] : views)
+    {
+      SliceImageOptions slice;
+      slice.Orientation = orientation;
+      slice.Position =
+        centre(orientation == SliceOrientation::Sagittal ? 0 : (orientation == SliceOrientation::Coronal ? 1 : 2));
+      if (!settings.Range.empty())
+      {
+        std::tie(slice.OverlayMinimum, slice.OverlayMaximum) = ParseRange(settings.Range);
+      }
+      const std::string path = (std::filesystem::path(settings.Slices) / name).string();
+      WriteSlicePNG(volume, colourVolume, landmarks, slice, staged.Stage(path));
+      slices.push_back(path);
+    }
+  }
+
   nlohmann::json report = CheckJSON(check);
   report["command"] = "isosurface";
   report["version"] = VersionString();
@@ -191,7 +234,9 @@ RunIsosurface(const IsosurfaceSettings & settings, std::ostream & out)
   {
     report["color_by"] = nullptr;
   }
-  report["outputs"] = { { "surface", settings.Output }, { "png", settings.PNG }, { "report", settings.Report } };
+  report["outputs"] = {
+    { "surface", settings.Output }, { "png", settings.PNG }, { "slices", slices }, { "report", settings.Report }
+  };
   report["seconds"] = { { "extract", extractSeconds },
                         { "checks", checkSeconds },
                         { "render", renderSeconds },
@@ -216,6 +261,10 @@ RunIsosurface(const IsosurfaceSettings & settings, std::ostream & out)
   if (!settings.PNG.empty())
   {
     out << "  picture '" << settings.PNG << "'\n";
+  }
+  for (const std::string & slice : slices)
+  {
+    out << "  slice   '" << slice << "'\n";
   }
   if (!settings.Report.empty())
   {
@@ -256,7 +305,17 @@ RunIsosurfaceCommand(const std::vector<std::string> & args, std::ostream & out, 
                 "and after pictures line up)")
     ->capture_default_str();
   app.add_option("--size", settings.Size, "Picture size WIDTHxHEIGHT")->capture_default_str();
-  app.add_option("--range", settings.Range, "Colour map range MIN:MAX (default: the range of the values)");
+  app.add_option("--slices",
+                 settings.Slices,
+                 "Also write slice-{axial,coronal,sagittal}.png of --image into this existing folder (no display "
+                 "needed): grey image, --color-by as a colour overlay (on the image's grid; values <= 0 magenta), "
+                 "--landmarks as crosses; through the centre of the landmarks, or of the volume");
+  app.add_option("--landmarks",
+                 settings.Landmarks,
+                 "Points drawn on the slices: Slicer .fcsv/.mrk.json (converted to LPS), CSV x,y,z, elastix .pts");
+  app.add_option("--range",
+                 settings.Range,
+                 "Colour map range MIN:MAX (default: the range of the values; for the slice overlay 0:2)");
   app.add_option("-r,--report",
                  settings.Report,
                  "JSON report: components, euler_characteristic, non_manifold_edges, self_intersecting_pairs, "
@@ -285,7 +344,27 @@ RunIsosurfaceCommand(const std::vector<std::string> & args, std::ostream & out, 
           CheckOutputPath(path, settings.Force, option);
         }
       }
-      CheckDistinctPaths({ settings.Image, settings.ColorBy }, { settings.Output, settings.PNG, settings.Report });
+      CheckDistinctPaths({ settings.Image, settings.ColorBy, settings.Landmarks },
+                         { settings.Output, settings.PNG, settings.Report });
+      if (!settings.Slices.empty())
+      {
+        if (!std::filesystem::is_directory(settings.Slices))
+        {
+          throw InputError("--slices '" + settings.Slices + "': not a folder (create it first)");
+        }
+        for (const char * name : { "slice-axial.png", "slice-coronal.png", "slice-sagittal.png" })
+        {
+          CheckOutputPath((std::filesystem::path(settings.Slices) / name).string(), settings.Force, "--slices");
+        }
+        if (!settings.Range.empty())
+        {
+          ParseRange(settings.Range);
+        }
+      }
+      if (!settings.Landmarks.empty() && settings.Slices.empty())
+      {
+        throw InputError("--landmarks '" + settings.Landmarks + "': landmarks are drawn on --slices only");
+      }
       const std::string type = LowerCaseExtension(settings.Output);
       if (type != ".vtp" && type != ".stl" && type != ".ply" && type != ".obj" && type != ".off")
       {

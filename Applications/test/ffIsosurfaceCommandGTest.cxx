@@ -307,6 +307,80 @@ TEST_F(IsosurfaceCommand, WarpSnapshots)
   EXPECT_FALSE(fs::exists(Path("warped2.nii.gz")));
 }
 
+TEST_F(IsosurfaceCommand, SlicesWithOverlayAndLandmarks)
+{
+  const std::string detJ = WriteVolume(m_Directory / "detj.nii.gz",
+                                       [](const ImageType::PointType & p)
+                                       { return static_cast<float>(p[0] > 20.0 ? -0.5 : 1.0 + p[2] / 100.0); });
+  std::ofstream(Path("points.csv")) << "x,y,z\n-6,0,0\n12,0,0\n";
+  fs::create_directories(Path("slices"));
+  const CommandRun run = RunIsosurface({ "--image",
+                                         m_Labels,
+                                         "--label",
+                                         "2",
+                                         "--output",
+                                         Path("balls.vtp"),
+                                         "--color-by",
+                                         detJ,
+                                         "--slices",
+                                         Path("slices"),
+                                         "--landmarks",
+                                         Path("points.csv"),
+                                         "--report",
+                                         Path("r.json") });
+  ASSERT_EQ(run.Code, 0) << run.Err;
+  EXPECT_EQ(ReadJSON(Path("r.json"))["outputs"]["slices"].size(), 3u);
+  for (const char * name : { "slice-axial.png", "slice-coronal.png", "slice-sagittal.png" })
+  {
+    ASSERT_TRUE(fs::exists(m_Directory / "slices" / name)) << name;
+    // 48 voxels of 1.25 mm at 2 pixels per mm: 120 x 120 pixels (PNG header words at bytes 16 and 20).
+    std::ifstream file(m_Directory / "slices" / name, std::ios::binary);
+    std::vector<unsigned char> header(24);
+    file.read(reinterpret_cast<char *>(header.data()), 24);
+    EXPECT_EQ((header[16] << 24) | (header[17] << 16) | (header[18] << 8) | header[19], 120) << name;
+    EXPECT_EQ((header[20] << 24) | (header[21] << 16) | (header[22] << 8) | header[23], 120) << name;
+  }
+  // Again: the slices exist now, so without --force nothing is written.
+  CommandRun again =
+    RunIsosurface({ "--image", m_Labels, "--label", "2", "--output", Path("balls2.vtp"), "--slices", Path("slices") });
+  EXPECT_EQ(again.Code, foldfree::ExitFailure);
+  EXPECT_NE(again.Err.find("--force"), std::string::npos) << again.Err;
+  EXPECT_FALSE(fs::exists(Path("balls2.vtp")));
+  // Landmarks without slices, a folder that does not exist, an overlay on another grid.
+  again = RunIsosurface(
+    { "--image", m_Labels, "--label", "2", "--output", Path("balls2.vtp"), "--landmarks", Path("points.csv") });
+  EXPECT_EQ(again.Code, foldfree::ExitFailure);
+  EXPECT_NE(again.Err.find("--slices"), std::string::npos) << again.Err;
+  again =
+    RunIsosurface({ "--image", m_Labels, "--label", "2", "--output", Path("balls2.vtp"), "--slices", Path("absent") });
+  EXPECT_EQ(again.Code, foldfree::ExitFailure);
+  EXPECT_NE(again.Err.find("absent"), std::string::npos) << again.Err;
+  auto small = ImageType::New();
+  ImageType::SizeType size;
+  size.Fill(8);
+  small->SetRegions(size);
+  small->Allocate(true);
+  auto writer = itk::ImageFileWriter<ImageType>::New();
+  writer->SetInput(small);
+  writer->SetFileName(Path("small.nii.gz"));
+  writer->Update();
+  fs::create_directories(Path("slices2"));
+  again = RunIsosurface({ "--image",
+                          m_Labels,
+                          "--label",
+                          "2",
+                          "--output",
+                          Path("balls2.vtp"),
+                          "--color-by",
+                          Path("small.nii.gz"),
+                          "--slices",
+                          Path("slices2") });
+  EXPECT_EQ(again.Code, foldfree::ExitFailure);
+  EXPECT_NE(again.Err.find("grid"), std::string::npos) << again.Err;
+  EXPECT_FALSE(fs::exists(Path("balls2.vtp")));
+  EXPECT_TRUE(fs::is_empty(Path("slices2")));
+}
+
 TEST_F(IsosurfaceCommand, HelpListsEveryOption)
 {
   const CommandRun help = RunIsosurface({ "--help" });
