@@ -28,11 +28,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -196,17 +198,51 @@ ValidateSurfaces(const std::vector<RenderedSurface> & surfaces,
   }
 }
 
+/** A connection to `display`, retried for about a second: a virtual X server that has just started (xvfb-run)
+ * refused a second connection now and then while the machine was loaded ("bad X server connection", after which
+ * VTK aborts the process), so the render windows get this connection instead of opening their own. */
+Display *
+OpenDisplay(const std::string & display)
+{
+  for (int attempt = 0; attempt < 20; ++attempt)
+  {
+    if (Display * connection = XOpenDisplay(display.c_str()))
+    {
+      return connection;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return nullptr;
+}
+
+/** Closes the connection after the window that uses it is gone (declared before the window). */
+struct DisplayConnection
+{
+  explicit DisplayConnection(const std::string & display) : Connection(OpenDisplay(display)) {}
+  ~DisplayConnection()
+  {
+    if (Connection)
+    {
+      XCloseDisplay(Connection);
+    }
+  }
+  DisplayConnection(const DisplayConnection &) = delete;
+  DisplayConnection &
+  operator=(const DisplayConnection &) = delete;
+  Display * Connection;
+};
+
 /** The answer of CanRenderOffscreen for one value of DISPLAY: trying a window costs tens of milliseconds. */
 std::pair<bool, std::string>
 ProbeDisplay(const std::string & display)
 {
-  Display * connection = XOpenDisplay(display.c_str());
-  if (connection == nullptr)
+  const DisplayConnection connection(display);
+  if (connection.Connection == nullptr)
   {
     return { false, "cannot connect to the X display '" + display + "'; run under xvfb-run -a" };
   }
-  XCloseDisplay(connection);
   vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(connection.Connection);
   window->SetOffScreenRendering(1);
   window->SetSize(8, 8);
   if (std::string(window->GetClassName()) == "vtkRenderWindow")
@@ -376,7 +412,15 @@ RenderSurfacesToPNG(const std::vector<RenderedSurface> & surfaces,
   camera->Zoom(1.3);
   renderer->ResetCameraClippingRange(bounds);
 
+  const char * displayName = std::getenv("DISPLAY");
+  const DisplayConnection connection(displayName ? displayName : "");
+  if (connection.Connection == nullptr)
+  {
+    throw InputError(path + ": cannot connect to the X display '" + std::string(displayName ? displayName : "") +
+                     "'; run under xvfb-run -a");
+  }
   vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(connection.Connection);
   window->SetOffScreenRendering(1);
   window->SetSize(options.Width, options.Height);
   window->SetMultiSamples(0);

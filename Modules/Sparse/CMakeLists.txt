@@ -1,0 +1,11 @@
+# FoldFreeSparse: see module.cmake. OpenVDB's headers are heavy: only ffVDBFile.cxx and the tests include them; the
+# ITK <-> OpenVDB conversion is a header template (include/itkVDBGridConversion.h).
+add_library(FoldFreeSparse src/ffVDBFile.cxx)
+add_library(FoldFree::Sparse ALIAS FoldFreeSparse)
+target_include_directories(FoldFreeSparse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(FoldFreeSparse PUBLIC FoldFree::Core FoldFree::Registration OpenVDB::openvdb)
+foldfree_target_defaults(FoldFreeSparse)
+
+if(BUILD_TESTING)
+  add_subdirectory(test)
+endif()
