@@ -73,6 +73,18 @@ WriteVolume(const fs::path & path, const std::function<float(const ImageType::Po
   return path.string();
 }
 
+/** Width and height of a PNG: the big-endian words at bytes 16 and 20 of its header. */
+std::pair<int, int>
+PNGSize(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  std::vector<unsigned char> header(24, 0);
+  file.read(reinterpret_cast<char *>(header.data()), 24);
+  const auto word = [&](int at)
+  { return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3]; };
+  return { word(16), word(20) };
+}
+
 double
 Norm(const ImageType::PointType & p, double x, double y, double z)
 {
@@ -192,14 +204,7 @@ TEST_F(IsosurfaceCommand, PictureUnderADisplay)
                                          "superior" });
   ASSERT_EQ(run.Code, 0) << run.Err;
   ASSERT_TRUE(fs::exists(Path("torus.png")));
-  // PNG header: width and height are the big-endian words at bytes 16 and 20.
-  std::ifstream file(Path("torus.png"), std::ios::binary);
-  std::vector<unsigned char> header(24);
-  file.read(reinterpret_cast<char *>(header.data()), 24);
-  const auto word = [&](int at)
-  { return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3]; };
-  EXPECT_EQ(word(16), 320);
-  EXPECT_EQ(word(20), 240);
+  EXPECT_EQ(PNGSize(Path("torus.png")), std::make_pair(320, 240));
 }
 
 TEST_F(IsosurfaceCommand, BadInput)
@@ -333,12 +338,8 @@ TEST_F(IsosurfaceCommand, SlicesWithOverlayAndLandmarks)
   for (const char * name : { "slice-axial.png", "slice-coronal.png", "slice-sagittal.png" })
   {
     ASSERT_TRUE(fs::exists(m_Directory / "slices" / name)) << name;
-    // 48 voxels of 1.25 mm at 2 pixels per mm: 120 x 120 pixels (PNG header words at bytes 16 and 20).
-    std::ifstream file(m_Directory / "slices" / name, std::ios::binary);
-    std::vector<unsigned char> header(24);
-    file.read(reinterpret_cast<char *>(header.data()), 24);
-    EXPECT_EQ((header[16] << 24) | (header[17] << 16) | (header[18] << 8) | header[19], 120) << name;
-    EXPECT_EQ((header[20] << 24) | (header[21] << 16) | (header[22] << 8) | header[23], 120) << name;
+    // 48 voxels of 1.25 mm at 2 pixels per mm: 120 x 120 pixels.
+    EXPECT_EQ(PNGSize((m_Directory / "slices" / name).string()), std::make_pair(120, 120)) << name;
   }
   // Again: the slices exist now, so without --force nothing is written.
   CommandRun again =

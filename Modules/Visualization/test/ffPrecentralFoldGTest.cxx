@@ -4,6 +4,7 @@
 // the map shows in the warped label map as a change of topology (the fold reads the same stretch of the atlas two or
 // three times); and the unwarped surface, its vertices moved by the map, self-intersects where the map folds. The
 // second test compares the thesis's own one-shot method, a B-spline free-form deformation, on a single pushed point.
+#include "ffScalarVolumeFromImage.h"
 #include "ffSurfaceChecks.h"
 #include "ffSurfaceRendering.h"
 #include "ffVolumeSurface.h"
@@ -47,36 +48,12 @@ using BSplineType = itk::BSplineTransform<double, Dimension, 3>;
 constexpr unsigned char PrecentralL = 1;
 
 // An image as a foldfree::ScalarVolume: same grid, origin at the first buffered index, values in buffer order.
-template <typename TImage>
-foldfree::ScalarVolume
-ToScalarVolume(const TImage * image)
-{
-  const auto region = image->GetBufferedRegion();
-  foldfree::ScalarVolume volume;
-  PointType origin;
-  image->TransformIndexToPhysicalPoint(region.GetIndex(), origin);
-  for (unsigned int d = 0; d < Dimension; ++d)
-  {
-    volume.Size[d] = static_cast<int>(region.GetSize()[d]);
-    volume.Spacing[d] = image->GetSpacing()[d];
-    volume.Origin[d] = origin[d];
-    for (unsigned int e = 0; e < Dimension; ++e)
-    {
-      volume.Direction(d, e) = image->GetDirection()(d, e);
-    }
-  }
-  volume.Values.reserve(region.GetNumberOfPixels());
-  for (itk::ImageRegionConstIterator<TImage> it(image, region); !it.IsAtEnd(); ++it)
-  {
-    volume.Values.push_back(static_cast<float>(it.Get()));
-  }
-  return volume;
-}
 
 foldfree::SurfaceCheckReport
 CheckLabelSurface(const LabelImageType * image, const char * name)
 {
-  const foldfree::TriangleSurface surface = foldfree::ExtractLabelSurface(ToScalarVolume(image), PrecentralL);
+  const foldfree::TriangleSurface surface =
+    foldfree::ExtractLabelSurface(foldfree::ScalarVolumeFromImage(image), PrecentralL);
   const foldfree::SurfaceCheckReport report = foldfree::CheckSurface(surface);
   std::size_t voxels = 0;
   for (itk::ImageRegionConstIterator<LabelImageType> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
@@ -249,9 +226,40 @@ ColouredByJacobian(const foldfree::TriangleSurface & surface, const TImage * jac
 {
   foldfree::RenderedSurface rendered;
   rendered.Surface = surface;
-  rendered.Scalars = foldfree::SampleVolume(ToScalarVolume(jacobian), surface.Vertices, 1.0);
+  rendered.Scalars = foldfree::SampleVolume(foldfree::ScalarVolumeFromImage(jacobian), surface.Vertices, 1.0);
   return rendered;
 }
+/** The foldover-free warp of `labels` onto `landmarks` with nearest-neighbour sampling, the label surface of the
+ * result and a central-difference analysis of its field; the numbers are printed. */
+struct FoldFreeLabelWarp
+{
+  FilterType::Pointer Filter;
+  foldfree::SurfaceCheckReport Surface;
+  AnalysisType::Pointer Analysis;
+};
+
+FoldFreeLabelWarp
+WarpLabelsFoldoverFree(const LabelImageType * labels, const Landmarks & landmarks)
+{
+  FoldFreeLabelWarp warp;
+  warp.Filter = FilterType::New();
+  warp.Filter->SetMovingImage(labels);
+  warp.Filter->SetFixedLandmarks(landmarks.Fixed);
+  warp.Filter->SetMovingLandmarks(landmarks.Moving);
+  warp.Filter->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<LabelImageType, double>::New());
+  warp.Filter->Update();
+  warp.Surface = CheckLabelSurface(warp.Filter->GetOutput(), "FoldFree");
+  warp.Analysis = AnalysisType::New();
+  warp.Analysis->SetDisplacementField(warp.Filter->GetDisplacementField());
+  warp.Analysis->Update();
+  std::cout << "FoldFree: converged " << warp.Filter->GetConverged() << ", " << warp.Filter->GetIterations().size()
+            << " iterations, residual " << warp.Filter->GetResidual() << ", " << warp.Filter->GetFoldedVoxels()
+            << " folded voxels, min det J " << warp.Filter->GetMinimumJacobianDeterminant() << " (central differences "
+            << warp.Analysis->GetCentralDifferenceFoldedVoxels() << " folded, min "
+            << warp.Analysis->GetMinimumJacobianDeterminant() << ")\n";
+  return warp;
+}
+
 } // namespace
 
 TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
@@ -327,24 +335,13 @@ TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
             << " folded voxels, min det J " << tpsAnalysis->GetMinimumJacobianDeterminant() << "\n";
 
   // (b) The foldover-free map on the same landmarks and grid.
-  auto filter = FilterType::New();
-  filter->SetMovingImage(labels);
-  filter->SetFixedLandmarks(landmarks.Fixed);
-  filter->SetMovingLandmarks(landmarks.Moving);
-  filter->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<LabelImageType, double>::New());
-  filter->Update();
-  const foldfree::SurfaceCheckReport foldFree = CheckLabelSurface(filter->GetOutput(), "FoldFree");
-  auto ffAnalysis = AnalysisType::New();
-  ffAnalysis->SetDisplacementField(filter->GetDisplacementField());
-  ffAnalysis->Update();
-  std::cout << "FoldFree: converged " << filter->GetConverged() << ", " << filter->GetIterations().size()
-            << " iterations, residual " << filter->GetResidual() << ", " << filter->GetFoldedVoxels()
-            << " folded voxels, min det J " << filter->GetMinimumJacobianDeterminant() << " (central differences "
-            << ffAnalysis->GetCentralDifferenceFoldedVoxels() << " folded, min "
-            << ffAnalysis->GetMinimumJacobianDeterminant() << ")\n";
+  const FoldFreeLabelWarp warp = WarpLabelsFoldoverFree(labels, landmarks);
+  const FilterType::Pointer & filter = warp.Filter;
+  const foldfree::SurfaceCheckReport & foldFree = warp.Surface;
+  const AnalysisType::Pointer & ffAnalysis = warp.Analysis;
   // The same maps applied to the vertices of the unwarped surface: a folding map makes it self-intersect.
   const foldfree::TriangleSurface surface =
-    foldfree::ExtractLabelSurface(ToScalarVolume(labels.GetPointer()), PrecentralL);
+    foldfree::ExtractLabelSurface(foldfree::ScalarVolumeFromImage(labels.GetPointer()), PrecentralL);
   const foldfree::SurfaceCheckReport tpsVertices = foldfree::CheckSurface(WarpVertices(surface, *tps));
   const foldfree::SurfaceCheckReport ffVertices =
     foldfree::CheckSurface(WarpVertices(surface, *filter->GetTransform()));
@@ -456,23 +453,12 @@ TEST(PrecentralFold, BSplineFreeFormDeformationFoldsTheSurfaceFoldoverFreeMapDoe
     landmarks.Fixed.push_back(x);
     landmarks.Moving.push_back(x);
   }
-  auto filter = FilterType::New();
-  filter->SetMovingImage(labels);
-  filter->SetFixedLandmarks(landmarks.Fixed);
-  filter->SetMovingLandmarks(landmarks.Moving);
-  filter->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<LabelImageType, double>::New());
-  filter->Update();
-  const foldfree::SurfaceCheckReport foldFree = CheckLabelSurface(filter->GetOutput(), "FoldFree");
-  auto ffAnalysis = AnalysisType::New();
-  ffAnalysis->SetDisplacementField(filter->GetDisplacementField());
-  ffAnalysis->Update();
-  std::cout << "FoldFree: converged " << filter->GetConverged() << ", " << filter->GetIterations().size()
-            << " iterations, residual " << filter->GetResidual() << ", " << filter->GetFoldedVoxels()
-            << " folded voxels, min det J " << filter->GetMinimumJacobianDeterminant() << " (central differences "
-            << ffAnalysis->GetCentralDifferenceFoldedVoxels() << " folded, min "
-            << ffAnalysis->GetMinimumJacobianDeterminant() << ")\n";
+  const FoldFreeLabelWarp warp = WarpLabelsFoldoverFree(labels, landmarks);
+  const FilterType::Pointer & filter = warp.Filter;
+  const foldfree::SurfaceCheckReport & foldFree = warp.Surface;
+  const AnalysisType::Pointer & ffAnalysis = warp.Analysis;
   const foldfree::TriangleSurface surface =
-    foldfree::ExtractLabelSurface(ToScalarVolume(labels.GetPointer()), PrecentralL);
+    foldfree::ExtractLabelSurface(foldfree::ScalarVolumeFromImage(labels.GetPointer()), PrecentralL);
   const foldfree::SurfaceCheckReport ffdVertices = foldfree::CheckSurface(WarpVertices(surface, *ffd));
   const foldfree::SurfaceCheckReport ffVertices =
     foldfree::CheckSurface(WarpVertices(surface, *filter->GetTransform()));
@@ -492,12 +478,12 @@ TEST(PrecentralFold, BSplineFreeFormDeformationFoldsTheSurfaceFoldoverFreeMapDoe
     foldfree::RenderedSurface unwarped;
     unwarped.Surface = surface;
     foldfree::RenderSurfacesToPNG({ unwarped }, options, (directory / "precentral-original.png").string());
-    const foldfree::RenderedSurface freeFormPicture =
-      ColouredByJacobian(foldfree::ExtractLabelSurface(ToScalarVolume(resample->GetOutput()), PrecentralL),
-                         ffdAnalysis->GetJacobianDeterminantImage());
-    const foldfree::RenderedSurface foldFreePicture =
-      ColouredByJacobian(foldfree::ExtractLabelSurface(ToScalarVolume(filter->GetOutput()), PrecentralL),
-                         filter->GetJacobianDeterminantImage());
+    const foldfree::RenderedSurface freeFormPicture = ColouredByJacobian(
+      foldfree::ExtractLabelSurface(foldfree::ScalarVolumeFromImage(resample->GetOutput()), PrecentralL),
+      ffdAnalysis->GetJacobianDeterminantImage());
+    const foldfree::RenderedSurface foldFreePicture = ColouredByJacobian(
+      foldfree::ExtractLabelSurface(foldfree::ScalarVolumeFromImage(filter->GetOutput()), PrecentralL),
+      filter->GetJacobianDeterminantImage());
     foldfree::RenderSurfacesToPNG({ freeFormPicture }, options, (directory / "precentral-ffd.png").string());
     foldfree::RenderSurfacesToPNG({ foldFreePicture }, options, (directory / "precentral-foldfree.png").string());
     std::cout << "det J at the surface vertices: FFD " << freeFormPicture.Scalars.minCoeff() << " to "

@@ -1,7 +1,8 @@
 #pragma once
 
-// ITK image -> foldfree::ScalarVolume (the Visualization module's Eigen-only volume), for the commands that hand an
-// image they read with ITK to marching cubes, sampling or slice pictures.
+// ITK image -> foldfree::ScalarVolume (this module's Eigen-only volume), for code that hands an ITK image to marching
+// cubes, sampling or slice pictures. Header only: the library itself has no ITK; its users (the commands, the
+// precentral test) do.
 #include "ffVolumeSurface.h"
 
 #include "itkImage.h"
