@@ -22,6 +22,12 @@ if(FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Visualization)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_VISUALIZATION)
 endif()
+# warp reads and writes .vdb grids with the Sparse module (OpenVDB); only ffSparseWarp.cxx includes its headers.
+if(FOLDFREE_MODULE_Sparse AND FOLDFREE_MODULE_Registration)
+  target_sources(FoldFreeApplications PRIVATE src/ffSparseWarp.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Sparse)
+  target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_SPARSE)
+endif()
 # tetwarp needs TetMesh (TetGen, VTK, and ITK for the mesh filter).
 if(FOLDFREE_MODULE_TetMesh)
   target_sources(FoldFreeApplications PRIVATE src/ffTetWarpCommand.cxx)

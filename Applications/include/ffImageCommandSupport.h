@@ -8,6 +8,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace foldfree
@@ -52,6 +53,10 @@ CheckDistinctPaths(const std::vector<std::string> & inputs, const std::vector<st
 /** Writes `text` to `path` (a staged temporary file); `finalPath` names the file in errors. */
 void
 WriteText(const std::string & path, const std::string & text, const std::string & finalPath);
+
+/** "wrote:" and a line per (what, path) pair whose path is not empty, the paths aligned. */
+void
+PrintWrittenFiles(std::ostream & out, const std::vector<std::pair<std::string, std::string>> & files);
 
 /** True if `stream` is std::cerr or std::cout attached to a terminal. */
 bool

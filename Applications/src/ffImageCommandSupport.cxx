@@ -7,6 +7,7 @@
 #include "itkImageIOBase.h"
 #include "itkImageIOFactory.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -132,6 +133,24 @@ CheckDistinctPaths(const std::vector<std::string> & inputs, const std::vector<st
       {
         throw InputError("'" + outputs[i] + "' is given for two outputs");
       }
+    }
+  }
+}
+
+void
+PrintWrittenFiles(std::ostream & out, const std::vector<std::pair<std::string, std::string>> & files)
+{
+  std::size_t width = 0;
+  for (const auto & [what, path] : files)
+  {
+    width = std::max(width, what.size());
+  }
+  out << "wrote:\n";
+  for (const auto & [what, path] : files)
+  {
+    if (!path.empty())
+    {
+      out << "  " << what << std::string(width + 2 - what.size(), ' ') << path << "\n";
     }
   }
 }

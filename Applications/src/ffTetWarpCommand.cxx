@@ -6,6 +6,7 @@
 #include "ffImageIO.h"
 #include "ffFileExtension.h"
 #include "ffInputError.h"
+#include "ffIterationReport.h"
 #include "ffScalarVolumeFromImage.h"
 #include "ffSurfaceChecks.h"
 #include "ffSurfaceIO.h"
@@ -178,18 +179,7 @@ ReadInputMesh(const TetWarpSettings & settings, std::ostream & out)
 nlohmann::json
 IterationsJSON(const std::vector<IterationRecord> & iterations)
 {
-  nlohmann::json records = nlohmann::json::array();
-  for (const IterationRecord & record : iterations)
-  {
-    records.push_back({ { "iteration", record.Iteration },
-                        { "delta", record.StepLength },
-                        { "delta_bound", record.StepLengthBound },
-                        { "residual", record.Residual },
-                        { "min_step_det", record.MinimumStepDeterminant },
-                        { "rerouted_pairs", record.ReroutedPairs },
-                        { "seconds", record.Seconds } });
-  }
-  return records;
+  return IterationRecordsJSON(iterations, "residual");
 }
 
 /** Self-intersections of the deformed region boundary: where one wall would have passed through another. */

@@ -1,12 +1,18 @@
 // foldfree warp: landmark-based foldover-free warping of a volume (or 2-D image) with ITK IO.
 #include "ffWarpCommand.h"
+#include "ffWarpSettings.h"
 #include "ffCommand.h"
+#include "ffFileExtension.h"
 #include "ffCompositeMapJSON.h"
 #include "ffImageCommandSupport.h"
 #include "ffImageIO.h"
 #include "ffInputError.h"
+#include "ffIterationReport.h"
 #include "ffLandmarkFileIO.h"
 #include "ffVersion.h"
+#ifdef FOLDFREE_HAS_SPARSE
+#  include "ffSparseWarp.h"
+#endif
 #ifdef FOLDFREE_HAS_VISUALIZATION
 #  include "ffScalarVolumeFromImage.h"
 #  include "ffWarpSnapshots.h"
@@ -34,33 +40,6 @@ namespace foldfree
 {
 namespace
 {
-struct WarpSettings
-{
-  std::string Moving;
-  std::string Reference;
-  std::string Landmarks;
-  std::string FixedLandmarks;
-  std::string MovingLandmarks;
-  std::string Output;
-  std::string DisplacementField;
-  std::string InverseDisplacementField;
-  std::string Jacobian;
-  std::string Transform;
-  std::string Report;
-  std::string Snapshots;
-  double SnapshotThreshold{ std::numeric_limits<double>::quiet_NaN() };
-  std::string Kernel{ "biharmonic" };
-  std::string Interpolation{ "linear" };
-  std::optional<double> Tolerance;
-  double SafetyFactor{ 0.9 };
-  unsigned int MaximumIterations{ 200 };
-  bool NoReroute{ false };
-  std::string DigitalDiffeomorphism{ "report" };
-  double DefaultValue{ 0.0 };
-  unsigned int Threads{ 0 };
-  bool Force{ false };
-  bool Quiet{ false };
-};
 
 using Clock = std::chrono::steady_clock;
 
@@ -209,14 +188,42 @@ RunWarp(const WarpSettings & settings,
   }
 
   const auto writeStart = Clock::now();
-  WriteImage(filter->GetOutput(), staged.Stage(settings.Output), movingInformation, settings.Output);
+  // A .vdb output of a dense warp: the sparse grid of its voxels (checked before the work: 3-D, Sparse module).
+  const auto writeVolume =
+    [&staged](const auto * image, const std::string & path, const char * gridName, float background)
+  {
+#ifdef FOLDFREE_HAS_SPARSE
+    if constexpr (VDimension == 3)
+    {
+      WriteImageAsVDB(image, staged.Stage(path), path, gridName, background);
+      return;
+    }
+#endif
+    (void)image, (void)background, (void)gridName;
+    throw InputError(path + ": cannot write a .vdb here");
+  };
+  if (LowerCaseExtension(settings.Output) == ".vdb")
+  {
+    writeVolume(filter->GetOutput(), settings.Output, "warped", static_cast<float>(settings.DefaultValue));
+  }
+  else
+  {
+    WriteImage(filter->GetOutput(), staged.Stage(settings.Output), movingInformation, settings.Output);
+  }
   if (!settings.DisplacementField.empty())
   {
     WriteImage(filter->GetDisplacementField(), staged.Stage(settings.DisplacementField), settings.DisplacementField);
   }
   if (!settings.Jacobian.empty())
   {
-    WriteImage(filter->GetJacobianDeterminantImage(), staged.Stage(settings.Jacobian), settings.Jacobian);
+    if (LowerCaseExtension(settings.Jacobian) == ".vdb")
+    {
+      writeVolume(filter->GetJacobianDeterminantImage(), settings.Jacobian, "jacobian_determinant", 0.0f);
+    }
+    else
+    {
+      WriteImage(filter->GetJacobianDeterminantImage(), staged.Stage(settings.Jacobian), settings.Jacobian);
+    }
   }
   double inverseSeconds = 0.0;
   Eigen::Index inverseFailures = 0;
@@ -257,17 +264,7 @@ RunWarp(const WarpSettings & settings,
   report["tolerance_mm"] = tolerance;
   report["converged"] = filter->GetConverged();
   report["stop_reason"] = filter->GetStopReason();
-  report["iterations"] = nlohmann::json::array();
-  for (const IterationRecord & record : filter->GetIterations())
-  {
-    report["iterations"].push_back({ { "iteration", record.Iteration },
-                                     { "delta", record.StepLength },
-                                     { "delta_bound", record.StepLengthBound },
-                                     { "residual_mm", record.Residual },
-                                     { "min_step_det", record.MinimumStepDeterminant },
-                                     { "rerouted_pairs", record.ReroutedPairs },
-                                     { "seconds", record.Seconds } });
-  }
+  report["iterations"] = IterationRecordsJSON(filter->GetIterations(), "residual_mm");
   report["landmark_residuals"] = residuals;
   report["max_landmark_residual_mm"] = largestResidual;
   report["min_det_j"] = filter->GetMinimumJacobianDeterminant();
@@ -332,25 +329,18 @@ RunWarp(const WarpSettings & settings,
       << ", folded voxels " << filter->GetFoldedVoxels() << "\n"
       << DigitalDiffeomorphismSummary(settings.DigitalDiffeomorphism, *filter) << "time: solve " << std::setprecision(3)
       << filter->GetSolveSeconds() << " s, resample " << filter->GetResampleSeconds() << " s, total "
-      << SecondsSince(start) << " s\n"
-      << "wrote:\n";
-  const auto listed = [&out](const char * what, const std::string & path)
-  {
-    if (!path.empty())
-    {
-      out << "  " << what << path << "\n";
-    }
-  };
-  listed("warped image          ", settings.Output);
-  listed("displacement field    ", settings.DisplacementField);
-  listed("inverse field         ", settings.InverseDisplacementField);
-  listed("Jacobian determinant  ", settings.Jacobian);
-  listed("transform             ", settings.Transform);
-  listed("report                ", settings.Report);
+      << SecondsSince(start) << " s\n";
+  std::vector<std::pair<std::string, std::string>> written{ { "warped image", settings.Output },
+                                                            { "displacement field", settings.DisplacementField },
+                                                            { "inverse field", settings.InverseDisplacementField },
+                                                            { "Jacobian determinant", settings.Jacobian },
+                                                            { "transform", settings.Transform },
+                                                            { "report", settings.Report } };
   for (const std::string & snapshot : snapshots)
   {
-    listed("picture               ", snapshot);
+    written.emplace_back("picture", snapshot);
   }
+  PrintWrittenFiles(out, written);
   if (!filter->GetConverged())
   {
     err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
@@ -371,8 +361,14 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
                 "Coordinates are ITK physical space (LPS, mm); Slicer .fcsv/.mrk.json files are converted from RAS\n"
                 "unless they say LPS.",
                 "foldfree warp" };
-  app.add_option("-m,--moving", settings.Moving, "Image to warp (NIfTI .nii/.nii.gz, MetaImage .mha/.mhd, NRRD, ...)")
+  app
+    .add_option("-m,--moving",
+                settings.Moving,
+                "Image to warp (NIfTI .nii/.nii.gz, MetaImage .mha/.mhd, NRRD, ...), or an OpenVDB .vdb file: its grid "
+                "(float, double or int32; fog volume, level set or labels) is warped sparsely, at a cost that follows "
+                "its active voxels, with the landmarks in the grid's world coordinates")
     ->required();
+  app.add_option("--grid", settings.Grid, "The grid of a .vdb --moving file to warp (default: the file's first grid)");
   app.add_option("--reference",
                  settings.Reference,
                  "Image whose grid (origin, spacing, size, direction) the output takes (default: the moving image's)");
@@ -393,16 +389,25 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   pairs->excludes(fixedLandmarks)->excludes(movingLandmarks);
   fixedLandmarks->needs(movingLandmarks);
   movingLandmarks->needs(fixedLandmarks);
-  app.add_option("-o,--output", settings.Output, "Warped image (same pixel type as the moving image)")->required();
+  app
+    .add_option("-o,--output",
+                settings.Output,
+                "Warped image (same pixel type as the moving image); .vdb writes an OpenVDB grid (of a dense warp: "
+                "the voxels that differ from --default-value; of a .vdb grid: the warped grid, which an image "
+                "extension writes densely over its active bounding box instead)")
+    ->required();
   app.add_option("-d,--displacement-field",
                  settings.DisplacementField,
                  "Displacement field u(x) = T(x) - x on the output grid, vector image in LPS mm (ITK/ANTs/Slicer "
-                 "convention; use as itk::DisplacementFieldTransform or with antsApplyTransforms)");
+                 "convention; use as itk::DisplacementFieldTransform or with antsApplyTransforms); of a .vdb warp: "
+                 "a Vec3f grid (.vdb) on the output's active voxels");
   app.add_option("--inverse-displacement-field",
                  settings.InverseDisplacementField,
                  "Inverse field v(y) = T^-1(y) - y on the moving image's grid (each step inverted to 1e-10 mm)");
-  app.add_option(
-    "-j,--jacobian", settings.Jacobian, "Jacobian determinant det dT/dx at every output voxel (analytic, float)");
+  app.add_option("-j,--jacobian",
+                 settings.Jacobian,
+                 "Jacobian determinant det dT/dx at every output voxel (analytic, float); .vdb writes it as a grid "
+                 "(of a .vdb warp: at the output's active voxels)");
   app.add_option("-t,--transform",
                  settings.Transform,
                  "Save the map itself (JSON, Documentation/TransformFile.md) for foldfree transform-points");
@@ -427,7 +432,11 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
                 "Radial basis function: biharmonic (r, ITK's 3-D thin-plate spline kernel), tps (r^2 log r), "
                 "gaussian:SIGMA or wendland:RADIUS (mm)")
     ->capture_default_str();
-  app.add_option("-i,--interpolation", settings.Interpolation, "linear, nearest (label maps), or bspline (cubic)")
+  app
+    .add_option("-i,--interpolation",
+                settings.Interpolation,
+                "linear, nearest (label maps), or bspline (cubic; for a .vdb grid OpenVDB's quadratic sampler, its "
+                "highest order)")
     ->capture_default_str()
     ->check(CLI::IsMember({ "linear", "nearest", "bspline" }));
   app
@@ -498,6 +507,26 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
                            settings.Transform,
                            settings.Report });
 
+      const bool sparse = LowerCaseExtension(settings.Moving) == ".vdb";
+      if (!settings.Grid.empty() && !sparse)
+      {
+        throw InputError("--grid '" + settings.Grid + "': --moving '" + settings.Moving + "' is not a .vdb file");
+      }
+#ifndef FOLDFREE_HAS_SPARSE
+      for (const std::string & path : { settings.Moving, settings.Output, settings.Jacobian })
+      {
+        if (LowerCaseExtension(path) == ".vdb")
+        {
+          throw InputError("'" + path + "': this foldfree was built without the Sparse module (OpenVDB)");
+        }
+      }
+#endif
+      if (!sparse && LowerCaseExtension(settings.DisplacementField) == ".vdb")
+      {
+        throw InputError("--displacement-field '" + settings.DisplacementField +
+                         "': the field of an image warp is written as a vector image (.nii.gz, .nrrd, .mha)");
+      }
+
       FoldoverFreeDeformationOptions options;
       options.Kernel = ParseKernelOption(settings.Kernel, "--kernel");
       options.SafetyFactor = settings.SafetyFactor;
@@ -512,7 +541,28 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
         itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(settings.Threads);
       }
 
+#ifdef FOLDFREE_HAS_SPARSE
+      if (sparse)
+      {
+        CheckSparseWarpSettings(settings);
+        const LandmarkPairs landmarks = settings.Landmarks.empty()
+                                          ? ReadLandmarkPairs(settings.FixedLandmarks, settings.MovingLandmarks)
+                                          : ReadLandmarkPairs(settings.Landmarks);
+        return RunSparseWarp(settings, landmarks, options, out, err);
+      }
+#endif
       const ImageInformation moving = ReadImageInformation(settings.Moving, "--moving");
+      if (moving.Dimension != 3)
+      {
+        for (const std::string & path : { settings.Output, settings.Jacobian })
+        {
+          if (LowerCaseExtension(path) == ".vdb")
+          {
+            throw InputError("'" + path + "': OpenVDB grids are 3-D, but --moving '" + settings.Moving + "' is " +
+                             std::to_string(moving.Dimension) + "-D");
+          }
+        }
+      }
       if (!settings.Snapshots.empty() && moving.Dimension != 3)
       {
         throw InputError("--snapshots: pictures are drawn of 3-D warps; '" + settings.Moving + "' is " +

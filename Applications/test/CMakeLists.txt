@@ -16,6 +16,11 @@ if(FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
     SOURCES ffIsosurfaceCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 endif()
+if(FOLDFREE_MODULE_Sparse AND FOLDFREE_MODULE_Registration)
+  foldfree_add_gtest_driver(Applications NAME WarpVDB
+    SOURCES ffWarpVDBCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+endif()
 if(FOLDFREE_MODULE_TetMesh)
   foldfree_add_gtest_driver(Applications NAME TetWarp
     SOURCES ffTetWarpCommandGTest.cxx

@@ -7,6 +7,7 @@
 #include "ffCommandRun.h"
 #include "ffSurfaceIO.h"
 #include "ffSurfaceRendering.h"
+#include "ffTestImages.h"
 #include "ffTestingHelpers.h"
 
 #include "itkImageFileWriter.h"
@@ -44,22 +45,7 @@ ReadJSON(const fs::path & path)
 std::string
 WriteVolume(const fs::path & path, const std::function<float(const ImageType::PointType &)> & f)
 {
-  auto image = ImageType::New();
-  ImageType::SizeType size;
-  size.Fill(48);
-  image->SetRegions(size);
-  ImageType::SpacingType spacing;
-  spacing.Fill(1.25);
-  image->SetSpacing(spacing);
-  ImageType::PointType origin;
-  origin[0] = 30.0, origin[1] = 30.0, origin[2] = -30.0;
-  image->SetOrigin(origin);
-  ImageType::DirectionType direction;
-  direction.SetIdentity();
-  direction(0, 0) = -1.0;
-  direction(1, 1) = -1.0;
-  image->SetDirection(direction);
-  image->Allocate();
+  auto image = foldfree::testing::FlippedAxesImage<ImageType>(48, { 1.25, 1.25, 1.25 }, { 30.0, 30.0, -30.0 });
   for (itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
   {
     ImageType::PointType point;

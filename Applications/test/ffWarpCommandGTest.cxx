@@ -5,6 +5,7 @@
 #include "ffCompositeMapJSON.h"
 #include "ffLandmarkFileIO.h"
 #include "ffCommandRun.h"
+#include "ffTestImages.h"
 #include "ffTestingHelpers.h"
 
 #include "itkDisplacementFieldTransform.h"
@@ -39,22 +40,7 @@ RunWarp(const std::vector<std::string> & args)
 std::string
 WriteVolume(const fs::path & directory, const std::string & name = "moving.nii.gz")
 {
-  auto image = ImageType::New();
-  ImageType::SizeType size;
-  size.Fill(32);
-  image->SetRegions(size);
-  ImageType::SpacingType spacing;
-  spacing.Fill(1.5);
-  image->SetSpacing(spacing);
-  ImageType::PointType origin;
-  origin[0] = 24.0, origin[1] = 24.0, origin[2] = -24.0;
-  image->SetOrigin(origin);
-  ImageType::DirectionType direction;
-  direction.SetIdentity();
-  direction(0, 0) = -1.0;
-  direction(1, 1) = -1.0;
-  image->SetDirection(direction);
-  image->Allocate();
+  auto image = foldfree::testing::FlippedAxesImage<ImageType>(32, { 1.5, 1.5, 1.5 }, { 24.0, 24.0, -24.0 });
   for (itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
   {
     const auto index = it.GetIndex();

@@ -1,6 +1,7 @@
-# FoldFreeSparse: see module.cmake. OpenVDB's headers are heavy: only ffVDBFile.cxx and the tests include them; the
+# FoldFreeSparse: see module.cmake. OpenVDB's headers are heavy: only the module's two sources, the sparse part of
+# foldfree warp and the tests include them; the
 # ITK <-> OpenVDB conversion is a header template (include/itkVDBGridConversion.h).
-add_library(FoldFreeSparse src/ffVDBFile.cxx)
+add_library(FoldFreeSparse src/ffVDBFile.cxx src/ffSparseGridWarp.cxx)
 add_library(FoldFree::Sparse ALIAS FoldFreeSparse)
 target_include_directories(FoldFreeSparse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeSparse PUBLIC FoldFree::Core FoldFree::Registration OpenVDB::openvdb)

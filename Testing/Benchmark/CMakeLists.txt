@@ -17,3 +17,16 @@ foldfree_target_defaults(ffColin27WarpBenchmark)
 # (exit 77) when mricron-data is not installed.
 add_test(NAME Benchmark.Colin27Smoke COMMAND ffColin27WarpBenchmark --smoke --threads 2)
 set_tests_properties(Benchmark.Colin27Smoke PROPERTIES LABELS Benchmark SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# A thin spherical shell as an OpenVDB level set: the sparse warp against the dense filter and ITK's TPS on the same
+# shell as an image, each run in its own process for its peak memory.
+if(FOLDFREE_MODULE_Sparse)
+  add_executable(ffSparseShellWarpBenchmark ffSparseShellWarpBenchmark.cxx)
+  target_link_libraries(ffSparseShellWarpBenchmark
+    PRIVATE FoldFree::Sparse FoldFree::Registration nlohmann_json::nlohmann_json)
+  foldfree_target_defaults(ffSparseShellWarpBenchmark)
+  # Side 96: fails unless the sparse warp is fold-free, its region closed, converged, and solved on fewer voxels
+  # than the dense warp of the same box.
+  add_test(NAME Benchmark.SparseShellSmoke COMMAND ffSparseShellWarpBenchmark --smoke --threads 2)
+  set_tests_properties(Benchmark.SparseShellSmoke PROPERTIES LABELS Benchmark TIMEOUT 300)
+endif()

@@ -10,6 +10,7 @@
 #include "itkDisplacementFieldJacobianAnalysis.h"
 #include "itkFoldoverFreeLandmarkWarpImageFilter.h"
 
+#include "ffBenchmarkSupport.h"
 #include "ffLandmarkFileIO.h"
 #include "ffTestingHelpers.h"
 
@@ -59,6 +60,9 @@ constexpr double MaximumLandmarkResidual = 1e-3; // mm
 // The stencils of a voxel reach its 26 neighbours, at most sqrt(3) mm away on Colin27's 1 mm grid.
 constexpr double NextToLandmark = 1.8; // mm
 
+using foldfree::benchmark::LoadAverage;
+using foldfree::benchmark::PeakRSSMegabytes;
+
 constexpr const char * MethodITK = "itk";
 constexpr const char * MethodFoldFree = "foldfree";
 constexpr const char * MethodFoldFreeDD = "foldfree-dd";
@@ -67,28 +71,6 @@ double
 Seconds(Clock::time_point from, Clock::time_point to)
 {
   return std::chrono::duration<double>(to - from).count();
-}
-
-/** Peak resident set size of this process so far, MB (Linux reports ru_maxrss in KiB). */
-double
-PeakRSSMegabytes()
-{
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return double(usage.ru_maxrss) / 1024.0;
-}
-
-std::string
-LoadAverage()
-{
-  std::ifstream file("/proc/loadavg");
-  double one = 0.0;
-  double five = 0.0;
-  double fifteen = 0.0;
-  file >> one >> five >> fifteen;
-  std::ostringstream text;
-  text << one << " " << five << " " << fifteen;
-  return text.str();
 }
 
 // ---------------------------------------------------------------------------------------------------------------

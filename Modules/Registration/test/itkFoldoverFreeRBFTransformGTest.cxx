@@ -9,6 +9,8 @@
 #include "itkNearestNeighborInterpolateImageFunction.h"
 #include "itkResampleImageFilter.h"
 
+#include "ffTestImages.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -222,22 +224,7 @@ TEST(FoldoverFreeRBFTransform, RejectsBadLandmarksWithAnITKException)
 TEST(FoldoverFreeLandmarkWarpImageFilter, FieldEqualsTransformAndReappliesThroughITK)
 {
   using ImageType = itk::Image<float, 3>;
-  auto image = ImageType::New();
-  ImageType::SizeType size;
-  size.Fill(40);
-  image->SetRegions(size);
-  ImageType::SpacingType spacing;
-  spacing[0] = 1.8, spacing[1] = 1.6, spacing[2] = 1.7;
-  image->SetSpacing(spacing);
-  ImageType::PointType origin;
-  origin[0] = 34.0, origin[1] = 30.0, origin[2] = -33.0;
-  image->SetOrigin(origin);
-  ImageType::DirectionType direction;
-  direction.SetIdentity();
-  direction(0, 0) = -1.0;
-  direction(1, 1) = -1.0;
-  image->SetDirection(direction);
-  image->Allocate();
+  auto image = foldfree::testing::FlippedAxesImage<ImageType>(40, { 1.8, 1.6, 1.7 }, { 34.0, 30.0, -33.0 });
   for (itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
   {
     const auto index = it.GetIndex();
@@ -274,8 +261,8 @@ TEST(FoldoverFreeLandmarkWarpImageFilter, FieldEqualsTransformAndReappliesThroug
 
   auto * field = filter->GetDisplacementField();
   auto * jacobian = filter->GetJacobianDeterminantImage();
-  EXPECT_EQ(field->GetDirection(), direction);
-  EXPECT_EQ(jacobian->GetOrigin(), origin);
+  EXPECT_EQ(field->GetDirection(), image->GetDirection());
+  EXPECT_EQ(jacobian->GetOrigin(), image->GetOrigin());
   using FieldTransformType = itk::DisplacementFieldTransform<double, 3>;
   auto fieldTransform = FieldTransformType::New();
   fieldTransform->SetDisplacementField(field);

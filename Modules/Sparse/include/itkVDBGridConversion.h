@@ -8,6 +8,9 @@
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"
 
+#include <openvdb/tools/SignedFloodFill.h>
+
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -66,6 +69,41 @@ ImageToVDBGrid(const TImage * image,
     }
   }
   grid->pruneGrid();
+  return grid;
+}
+
+/** A narrow-band level set of a signed distance image (world units, negative inside, e.g. from
+ * SignedMaurerDistanceMapImageFilter with UseImageSpacing on): voxels closer to the surface than `halfWidth` voxels
+ * (of the smallest spacing) are active, the others are inactive at +-background by side (OpenVDB's convention,
+ * background = halfWidth * voxel size). Throws foldfree::InputError for a non-positive half width.
+ * \ingroup FoldFreeSparse
+ */
+template <typename TGrid, typename TImage>
+typename TGrid::Ptr
+ImageToVDBLevelSet(const TImage * distance, double halfWidth = 3.0)
+{
+  if (!(halfWidth > 0.0))
+  {
+    throw foldfree::InputError("level set half width must be positive (voxels)");
+  }
+  foldfree::InitializeOpenVDB();
+  const auto spacing = distance->GetSpacing();
+  const double voxel = *std::min_element(spacing.Begin(), spacing.End());
+  const auto background = static_cast<typename TGrid::ValueType>(halfWidth * voxel);
+  auto grid = TGrid::create(background);
+  grid->setTransform(VDBTransformOfImage(distance));
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  auto accessor = grid->getAccessor();
+  for (ImageRegionConstIteratorWithIndex<TImage> it(distance, distance->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto value = static_cast<typename TGrid::ValueType>(it.Get());
+    if (std::abs(value) < background)
+    {
+      const auto index = it.GetIndex();
+      accessor.setValue(openvdb::Coord(int(index[0]), int(index[1]), int(index[2])), value);
+    }
+  }
+  openvdb::tools::signedFloodFill(grid->tree());
   return grid;
 }
 

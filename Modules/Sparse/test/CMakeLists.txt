@@ -1,3 +1,3 @@
 foldfree_add_gtest_driver(Sparse
-  SOURCES itkVDBGridConversionGTest.cxx
+  SOURCES itkVDBGridConversionGTest.cxx ffSparseGridWarpGTest.cxx ffBrainLevelSetWarpGTest.cxx
   LIBRARIES FoldFree::Sparse)

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+
+namespace foldfree
+{
+
+/** The options of `foldfree warp`, shared by the dense (ITK image) and the sparse (.vdb) path. */
+struct WarpSettings
+{
+  std::string Moving;
+  std::string Reference;
+  std::string Landmarks;
+  std::string FixedLandmarks;
+  std::string MovingLandmarks;
+  std::string Output;
+  std::string DisplacementField;
+  std::string InverseDisplacementField;
+  std::string Jacobian;
+  std::string Transform;
+  std::string Report;
+  /** The grid of a .vdb --moving file (default: its first grid). */
+  std::string Grid;
+  std::string Snapshots;
+  double SnapshotThreshold{ std::numeric_limits<double>::quiet_NaN() };
+  std::string Kernel{ "biharmonic" };
+  std::string Interpolation{ "linear" };
+  std::optional<double> Tolerance;
+  double SafetyFactor{ 0.9 };
+  unsigned int MaximumIterations{ 200 };
+  bool NoReroute{ false };
+  std::string DigitalDiffeomorphism{ "report" };
+  double DefaultValue{ 0.0 };
+  unsigned int Threads{ 0 };
+  bool Force{ false };
+  bool Quiet{ false };
+};
+
+} // namespace foldfree

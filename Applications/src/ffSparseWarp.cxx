@@ -1,0 +1,307 @@
+// foldfree warp on OpenVDB grids: the sparse path (Modules/Sparse), and .vdb outputs of the dense path.
+#include "ffSparseWarp.h"
+
+#include "ffCommand.h"
+#include "ffCompositeMapJSON.h"
+#include "ffImageCommandSupport.h"
+#include "ffImageIO.h"
+#include "ffInputError.h"
+#include "ffIterationReport.h"
+#include "ffSparseGridWarp.h"
+#include "ffVersion.h"
+#include "itkVDBGridConversion.h"
+
+#include <nlohmann/json.hpp>
+
+#include <iomanip>
+#include <sstream>
+
+namespace foldfree
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+SparseInterpolation
+ParseSparseInterpolation(const std::string & name)
+{
+  if (name == "nearest")
+  {
+    return SparseInterpolation::Nearest;
+  }
+  // OpenVDB has no cubic B-spline sampler: its quadratic one is the closest.
+  return name == "bspline" ? SparseInterpolation::Quadratic : SparseInterpolation::Linear;
+}
+
+std::string
+GridClassName(const openvdb::GridBase & grid)
+{
+  switch (grid.getGridClass())
+  {
+    case openvdb::GRID_LEVEL_SET:
+      return "level set";
+    case openvdb::GRID_FOG_VOLUME:
+      return "fog volume";
+    default:
+      return "unknown";
+  }
+}
+
+// A dense ITK image of a sparse result, over its active bounding box, in the grid's value type.
+void
+WriteGridAsImage(const openvdb::GridBase & grid, const std::string & stagedPath, const std::string & finalPath)
+{
+  if (const auto * floats = dynamic_cast<const openvdb::FloatGrid *>(&grid))
+  {
+    WriteImage(itk::VDBGridToImage<itk::Image<float, 3>>(*floats, finalPath).GetPointer(), stagedPath, finalPath);
+  }
+  else if (const auto * doubles = dynamic_cast<const openvdb::DoubleGrid *>(&grid))
+  {
+    WriteImage(itk::VDBGridToImage<itk::Image<double, 3>>(*doubles, finalPath).GetPointer(), stagedPath, finalPath);
+  }
+  else if (const auto * labels = dynamic_cast<const openvdb::Int32Grid *>(&grid))
+  {
+    WriteImage(itk::VDBGridToImage<itk::Image<int, 3>>(*labels, finalPath).GetPointer(), stagedPath, finalPath);
+  }
+  else
+  {
+    throw InputError(finalPath + ": a " + grid.type() + " grid cannot be written as an image");
+  }
+}
+
+PointMatrix<3>
+LandmarkMatrix(const Eigen::MatrixXd & points, const std::string & source)
+{
+  if (points.cols() != 3)
+  {
+    throw InputError(source + ": landmarks of a .vdb grid must be 3-D");
+  }
+  return points;
+}
+} // namespace
+
+void
+CheckSparseWarpSettings(const WarpSettings & settings)
+{
+  const auto refuse = [&settings](const std::string & value, const std::string & option, const std::string & why)
+  {
+    if (!value.empty())
+    {
+      throw InputError(option + ": not available when --moving is a .vdb grid ('" + settings.Moving + "'): " + why);
+    }
+  };
+  refuse(settings.Reference, "--reference", "the output keeps the grid's own transform");
+  refuse(settings.InverseDisplacementField,
+         "--inverse-displacement-field",
+         "write the map with --transform and invert points with foldfree transform-points --inverse");
+  refuse(settings.Snapshots, "--snapshots", "convert the result to an image first");
+  if (settings.DigitalDiffeomorphism == "enforce")
+  {
+    throw InputError("--digital-diffeomorphism enforce: the finite-difference test runs on dense grids only; a .vdb "
+                     "warp checks det J > 0 at every candidate voxel analytically");
+  }
+  if (!settings.DisplacementField.empty() && !IsVDBPath(settings.DisplacementField))
+  {
+    throw InputError("--displacement-field '" + settings.DisplacementField +
+                     "': the displacement of a .vdb warp is written as a sparse Vec3f grid (.vdb)");
+  }
+}
+
+int
+RunSparseWarp(const WarpSettings & settings,
+              const LandmarkPairs & landmarks,
+              const FoldoverFreeDeformationOptions & baseOptions,
+              std::ostream & out,
+              std::ostream & err)
+{
+  const auto start = Clock::now();
+  StagedOutputs staged;
+  const std::vector<VDBGridInformation> grids = ListVDBGrids(settings.Moving);
+  const openvdb::GridBase::Ptr grid = ReadVDBGrid(settings.Moving, settings.Grid);
+  const std::string gridLabel = "--moving '" + settings.Moving + "' grid '" + grid->getName() + "'";
+  const std::string fixedSource = settings.Landmarks.empty() ? settings.FixedLandmarks : settings.Landmarks;
+  const std::string movingSource = settings.Landmarks.empty() ? settings.MovingLandmarks : settings.Landmarks;
+  const PointMatrix<3> fixed = LandmarkMatrix(landmarks.Fixed, fixedSource);
+  const PointMatrix<3> moving = LandmarkMatrix(landmarks.Moving, movingSource);
+  const double readSeconds = SecondsSince(start);
+
+  SparseWarpOptions options;
+  options.Deformation = baseOptions;
+  options.Deformation.Tolerance = settings.Tolerance ? *settings.Tolerance : 0.0;
+  options.Interpolation = ParseSparseInterpolation(settings.Interpolation);
+  options.ComputeDisplacement = !settings.DisplacementField.empty();
+  if (!settings.Quiet)
+  {
+    options.Log = [&err](const std::string & line) { ProgressLine(err, "  " + line); };
+    options.Deformation.Observer = [&err](const IterationRecord & record)
+    {
+      std::ostringstream line;
+      line << "  iteration " << std::setw(3) << record.Iteration << ": delta " << std::fixed << std::setprecision(4)
+           << record.StepLength << ", landmark residual " << std::scientific << std::setprecision(3) << record.Residual
+           << " mm, min det(step) " << std::fixed << std::setprecision(4) << record.MinimumStepDeterminant << ", "
+           << std::setprecision(2) << record.Seconds << " s";
+      ProgressLine(err, line.str());
+    };
+  }
+  SparseWarpResult result;
+  try
+  {
+    result = WarpSparseGrid(*grid, fixed, moving, options);
+  }
+  catch (const InputError & error)
+  {
+    throw InputError(gridLabel + ": " + error.what());
+  }
+
+  nlohmann::json residuals = nlohmann::json::array();
+  double largestResidual = 0.0;
+  for (Eigen::Index k = 0; k < fixed.rows(); ++k)
+  {
+    const double residual = (result.Map.TransformPoint(fixed.row(k).transpose()) - moving.row(k).transpose()).norm();
+    largestResidual = std::max(largestResidual, residual);
+    residuals.push_back(
+      { { "landmark", k + 1 },
+        { "label", std::size_t(k) < landmarks.Labels.size() ? landmarks.Labels[std::size_t(k)] : std::string() },
+        { "residual_mm", residual } });
+  }
+
+  const auto writeStart = Clock::now();
+  if (IsVDBPath(settings.Output))
+  {
+    WriteVDBGrids(staged.Stage(settings.Output), { result.Output });
+  }
+  else
+  {
+    WriteGridAsImage(*result.Output, staged.Stage(settings.Output), settings.Output);
+  }
+  if (!settings.Jacobian.empty())
+  {
+    if (IsVDBPath(settings.Jacobian))
+    {
+      WriteVDBGrids(staged.Stage(settings.Jacobian), { result.JacobianDeterminant });
+    }
+    else
+    {
+      WriteGridAsImage(*result.JacobianDeterminant, staged.Stage(settings.Jacobian), settings.Jacobian);
+    }
+  }
+  if (!settings.DisplacementField.empty())
+  {
+    WriteVDBGrids(staged.Stage(settings.DisplacementField), { result.Displacement });
+  }
+  nlohmann::json metadata = { { "kernel", options.Deformation.Kernel.Describe() },
+                              { "fixed_landmarks", fixedSource },
+                              { "moving_landmarks", movingSource },
+                              { "landmark_pairs", fixed.rows() },
+                              { "moving_image", settings.Moving },
+                              { "grid", grid->getName() },
+                              { "residual_mm", largestResidual } };
+  if (!settings.Transform.empty())
+  {
+    WriteCompositeMap<3>(staged.Stage(settings.Transform), result.Map, VersionString(), metadata.dump());
+  }
+  const double writeSeconds = SecondsSince(writeStart);
+
+  nlohmann::json report;
+  report["command"] = "warp";
+  report["version"] = VersionString();
+  report["moving"] = settings.Moving;
+  report["reference"] = settings.Moving;
+  report["fixed_landmarks"] = fixedSource;
+  report["moving_landmarks"] = movingSource;
+  report["dimension"] = 3;
+  report["voxels"] = result.OutputActiveVoxels;
+  report["landmark_pairs"] = fixed.rows();
+  report["kernel"] = options.Deformation.Kernel.Describe();
+  report["interpolation"] = settings.Interpolation;
+  report["safety_factor"] = options.Deformation.SafetyFactor;
+  report["tolerance_mm"] = result.Tolerance;
+  report["converged"] = result.Converged;
+  report["stop_reason"] = result.StopReason;
+  report["iterations"] = IterationRecordsJSON(result.Iterations, "residual_mm");
+  report["landmark_residuals"] = residuals;
+  report["max_landmark_residual_mm"] = largestResidual;
+  report["min_det_j"] = result.MinimumJacobianDeterminant;
+  report["max_det_j"] = result.MaximumJacobianDeterminant;
+  report["folded_voxels"] = result.FoldedVoxels;
+  report["digital_diffeomorphism"] = { { "mode", "off" }, { "why", "the finite-difference test needs a dense grid" } };
+  nlohmann::json gridList = nlohmann::json::array();
+  for (const VDBGridInformation & information : grids)
+  {
+    gridList.push_back(information.Name);
+  }
+  report["sparse"] = { { "grid", grid->getName() },
+                       { "grid_type", grid->type() },
+                       { "grid_class", GridClassName(*grid) },
+                       { "grids_in_file", gridList },
+                       { "input_active_voxels", result.InputActiveVoxels },
+                       { "candidate_voxels", result.CandidateVoxels },
+                       { "output_active_voxels", result.OutputActiveVoxels },
+                       { "output_bounding_box_voxels", result.BoundingBoxVoxels },
+                       { "region_rounds", result.RegionRounds },
+                       { "uncovered_voxels", result.UncoveredVoxels },
+                       { "level_set_renormalized", result.LevelSetRenormalized } };
+  report["outputs"] = { { "image", settings.Output },
+                        { "displacement_field", settings.DisplacementField },
+                        { "jacobian", settings.Jacobian },
+                        { "transform", settings.Transform } };
+  report["seconds"] = { { "read", readSeconds },          { "region_estimate", result.EstimateSeconds },
+                        { "solve", result.SolveSeconds }, { "resample", result.ResampleSeconds },
+                        { "write", writeSeconds },        { "total", SecondsSince(start) } };
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+
+  out << "foldfree warp: " << fixed.rows() << " landmark pairs, grid '" << grid->getName() << "' (" << grid->type()
+      << ", " << GridClassName(*grid) << "), " << result.InputActiveVoxels << " active voxels in, "
+      << result.OutputActiveVoxels << " out (" << result.CandidateVoxels << " solved on, of a "
+      << result.BoundingBoxVoxels << "-voxel bounding box), kernel " << options.Deformation.Kernel.Describe() << "\n"
+      << (result.Converged ? "converged" : "NOT converged") << " after " << result.Iterations.size() << " iterations ("
+      << result.StopReason << "); max landmark residual " << std::setprecision(3) << largestResidual
+      << " mm (tolerance " << result.Tolerance << " mm)\n"
+      << "det J: min " << result.MinimumJacobianDeterminant << ", max " << result.MaximumJacobianDeterminant
+      << ", folded voxels " << result.FoldedVoxels << "\n"
+      << "time: region " << result.EstimateSeconds << " s, solve " << result.SolveSeconds << " s, resample "
+      << result.ResampleSeconds << " s, total " << SecondsSince(start) << " s\n";
+  PrintWrittenFiles(out,
+                    { { "warped grid", settings.Output },
+                      { "displacement", settings.DisplacementField },
+                      { "Jacobian determinant", settings.Jacobian },
+                      { "transform", settings.Transform },
+                      { "report", settings.Report } });
+  int exitCode = ExitSuccess;
+  if (result.UncoveredVoxels > 0)
+  {
+    err << "foldfree warp: the output region did not close after " << result.RegionRounds << " rounds ("
+        << result.UncoveredVoxels << " voxels next to it were not solved on); the output may miss part of the grid\n";
+    exitCode = ExitFailure;
+  }
+  if (!result.Converged)
+  {
+    err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
+        << " mm); the outputs are written and fold-free, but see the report\n";
+    exitCode = ExitFailure;
+  }
+  return exitCode;
+}
+
+void
+WriteImageAsVDB(const itk::Image<float, 3> * image,
+                const std::string & path,
+                const std::string & finalPath,
+                const std::string & gridName,
+                float background)
+{
+  auto grid = itk::ImageToVDBGrid<openvdb::FloatGrid>(image, background);
+  grid->setName(gridName);
+  if (grid->activeVoxelCount() == 0)
+  {
+    throw InputError(finalPath + ": every voxel equals the background " + std::to_string(background) +
+                     "; a .vdb of it would be empty");
+  }
+  WriteVDBGrids(path, { grid });
+}
+
+} // namespace foldfree
