@@ -405,6 +405,8 @@ WarpTypedGrid(const TGrid & input,
 
   typename TGrid::Ptr output;
   Eigen::VectorXd logDet;
+  // T(x) of the last round's candidates, kept for the displacement grid.
+  PointMatrix<3> images;
   std::unique_ptr<LeafRows> rows;
   const auto log = [&options](const std::string & line)
   {
@@ -516,6 +518,10 @@ WarpTypedGrid(const TGrid & input,
     missing.topologyDifference(candidates);
     result.UncoveredVoxels = std::size_t(missing.activeVoxelCount());
     logDet = std::move(deformation.LogJacobianDeterminant);
+    if (options.ComputeDisplacement)
+    {
+      images = std::move(deformation.Positions);
+    }
     result.Map = std::move(deformation.Map);
     result.Iterations = std::move(deformation.Iterations);
     result.Converged = deformation.Converged;
@@ -554,11 +560,9 @@ WarpTypedGrid(const TGrid & input,
   // det J and the displacement on the candidates, then cut to the output's active voxels.
   auto jacobianTree = std::make_shared<openvdb::FloatTree>(candidates, 0.0f, openvdb::TopologyCopy());
   std::shared_ptr<openvdb::Vec3fTree> displacementTree;
-  PointMatrix<3> images;
   if (options.ComputeDisplacement)
   {
     displacementTree = std::make_shared<openvdb::Vec3fTree>(candidates, openvdb::Vec3f(0.0f), openvdb::TopologyCopy());
-    images = result.Map.TransformPoints(CandidatePoints(*rows, transform));
   }
   rows->ForEachLeaf(
     [&](std::size_t, const MaskTree::LeafNodeType & leaf, Eigen::Index row)
