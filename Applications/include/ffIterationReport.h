@@ -1,10 +1,13 @@
 #pragma once
 
-// The per-iteration records of a solve as the JSON reports of warp and tetwarp write them.
+// The per-iteration records of a solve as the JSON reports of warp and tetwarp write them, and warp's progress line.
 #include "ffFoldoverFreeDeformation.h"
 
 #include <nlohmann/json.hpp>
 
+#include <iomanip>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace foldfree
@@ -27,6 +30,23 @@ IterationRecordsJSON(const std::vector<IterationRecord> & records, const char * 
                      { "seconds", record.Seconds } });
   }
   return list;
+}
+
+/** The progress line of a warp step: delta, the landmark residual (mm), the step's smallest det, rerouted pairs
+ * when there are any, and its time. */
+inline std::string
+WarpIterationLine(const IterationRecord & record)
+{
+  std::ostringstream line;
+  line << "  iteration " << std::setw(3) << record.Iteration << ": delta " << std::fixed << std::setprecision(4)
+       << record.StepLength << ", landmark residual " << std::scientific << std::setprecision(3) << record.Residual
+       << " mm, min det(step) " << std::fixed << std::setprecision(4) << record.MinimumStepDeterminant;
+  if (record.ReroutedPairs)
+  {
+    line << ", rerouted pairs " << record.ReroutedPairs;
+  }
+  line << ", " << std::setprecision(2) << record.Seconds << " s";
+  return line.str();
 }
 
 } // namespace foldfree

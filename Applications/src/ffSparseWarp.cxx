@@ -33,20 +33,6 @@ ParseSparseInterpolation(const std::string & name)
   return name == "bspline" ? SparseInterpolation::Quadratic : SparseInterpolation::Linear;
 }
 
-std::string
-GridClassName(const openvdb::GridBase & grid)
-{
-  switch (grid.getGridClass())
-  {
-    case openvdb::GRID_LEVEL_SET:
-      return "level set";
-    case openvdb::GRID_FOG_VOLUME:
-      return "fog volume";
-    default:
-      return "unknown";
-  }
-}
-
 // A dense ITK image of a sparse result, over its active bounding box, in the grid's value type.
 void
 WriteGridAsImage(const openvdb::GridBase & grid, const std::string & stagedPath, const std::string & finalPath)
@@ -134,14 +120,7 @@ RunSparseWarp(const WarpSettings & settings,
   {
     options.Log = [&err](const std::string & line) { ProgressLine(err, "  " + line); };
     options.Deformation.Observer = [&err](const IterationRecord & record)
-    {
-      std::ostringstream line;
-      line << "  iteration " << std::setw(3) << record.Iteration << ": delta " << std::fixed << std::setprecision(4)
-           << record.StepLength << ", landmark residual " << std::scientific << std::setprecision(3) << record.Residual
-           << " mm, min det(step) " << std::fixed << std::setprecision(4) << record.MinimumStepDeterminant << ", "
-           << std::setprecision(2) << record.Seconds << " s";
-      ProgressLine(err, line.str());
-    };
+    { ProgressLine(err, WarpIterationLine(record)); };
   }
   SparseWarpResult result;
   try
@@ -232,7 +211,7 @@ RunSparseWarp(const WarpSettings & settings,
   }
   report["sparse"] = { { "grid", grid->getName() },
                        { "grid_type", grid->type() },
-                       { "grid_class", GridClassName(*grid) },
+                       { "grid_class", VDBGridClassName(grid->getGridClass()) },
                        { "grids_in_file", gridList },
                        { "input_active_voxels", result.InputActiveVoxels },
                        { "candidate_voxels", result.CandidateVoxels },
@@ -255,7 +234,7 @@ RunSparseWarp(const WarpSettings & settings,
   staged.Commit();
 
   out << "foldfree warp: " << fixed.rows() << " landmark pairs, grid '" << grid->getName() << "' (" << grid->type()
-      << ", " << GridClassName(*grid) << "), " << result.InputActiveVoxels << " active voxels in, "
+      << ", " << VDBGridClassName(grid->getGridClass()) << "), " << result.InputActiveVoxels << " active voxels in, "
       << result.OutputActiveVoxels << " out (" << result.CandidateVoxels << " solved on, of a "
       << result.BoundingBoxVoxels << "-voxel bounding box), kernel " << options.Deformation.Kernel.Describe() << "\n"
       << (result.Converged ? "converged" : "NOT converged") << " after " << result.Iterations.size() << " iterations ("

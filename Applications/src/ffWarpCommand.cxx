@@ -145,19 +145,7 @@ RunWarp(const WarpSettings & settings,
   if (!settings.Quiet)
   {
     options.Observer = [&err, &progress](const IterationRecord & record)
-    {
-      std::ostringstream line;
-      line << "  iteration " << std::setw(3) << record.Iteration << ": delta " << std::fixed << std::setprecision(4)
-           << record.StepLength << ", landmark residual " << std::scientific << std::setprecision(3) << record.Residual
-           << " mm, min det(step) " << std::fixed << std::setprecision(4) << record.MinimumStepDeterminant
-           << (record.ReroutedPairs ? ", rerouted pairs " : "");
-      if (record.ReroutedPairs)
-      {
-        line << record.ReroutedPairs;
-      }
-      line << ", " << std::setprecision(2) << record.Seconds << " s";
-      ProgressLine(err, line.str(), progress.get());
-    };
+    { ProgressLine(err, WarpIterationLine(record), progress.get()); };
   }
   filter->SetOptions(options);
   filter->SetEnforceDigitalDiffeomorphism(settings.DigitalDiffeomorphism == "enforce");

@@ -273,26 +273,22 @@ TEST_F(IsosurfaceCommand, WarpSnapshots)
     EXPECT_GT(fs::file_size(m_Directory / "pictures" / name), 1000u) << name;
   }
   // Again without --force: the pictures are outputs like any other; and a folder that does not exist.
-  CommandRun again = foldfree::testing::RunCommand(foldfree::RunWarpCommand,
-                                                   { "--moving",
-                                                     intensity,
-                                                     "--landmarks",
-                                                     Path("pairs.csv"),
-                                                     "--output",
-                                                     Path("warped2.nii.gz"),
-                                                     "--snapshots",
-                                                     Path("pictures") });
+  const auto warpWithSnapshots = [&](const std::string & folder)
+  {
+    return foldfree::testing::RunCommand(foldfree::RunWarpCommand,
+                                         { "--moving",
+                                           intensity,
+                                           "--landmarks",
+                                           Path("pairs.csv"),
+                                           "--output",
+                                           Path("warped2.nii.gz"),
+                                           "--snapshots",
+                                           folder });
+  };
+  CommandRun again = warpWithSnapshots(Path("pictures"));
   EXPECT_EQ(again.Code, foldfree::ExitFailure);
   EXPECT_NE(again.Err.find("--force"), std::string::npos) << again.Err;
-  again = foldfree::testing::RunCommand(foldfree::RunWarpCommand,
-                                        { "--moving",
-                                          intensity,
-                                          "--landmarks",
-                                          Path("pairs.csv"),
-                                          "--output",
-                                          Path("warped2.nii.gz"),
-                                          "--snapshots",
-                                          Path("absent") });
+  again = warpWithSnapshots(Path("absent"));
   EXPECT_EQ(again.Code, foldfree::ExitFailure);
   EXPECT_NE(again.Err.find("absent"), std::string::npos) << again.Err;
   EXPECT_FALSE(fs::exists(Path("warped2.nii.gz")));

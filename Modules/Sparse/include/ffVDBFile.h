@@ -20,6 +20,10 @@ struct VDBGridInformation
   long long ActiveVoxels{ -1 };
 };
 
+/** "level set", "fog volume", "staggered" or "unknown". */
+std::string
+VDBGridClassName(openvdb::GridClass gridClass);
+
 /** Calls openvdb::initialize() once (grid types must be registered before any file is read). */
 void
 InitializeOpenVDB();

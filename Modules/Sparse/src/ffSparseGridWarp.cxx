@@ -317,6 +317,21 @@ ToValue(double value)
   }
 }
 
+/** A grid named `name` of `tree` (built on the candidates) cut to the active voxels of `output`, with its transform. */
+template <typename TResultGrid, typename TOutputGrid>
+typename TResultGrid::Ptr
+GridOnActiveVoxels(const std::shared_ptr<typename TResultGrid::TreeType> & tree,
+                   const TOutputGrid & output,
+                   const std::string & name)
+{
+  tree->topologyIntersection(output.tree());
+  openvdb::tools::pruneInactive(*tree);
+  auto grid = TResultGrid::create(tree);
+  grid->setTransform(output.transform().copy());
+  grid->setName(name);
+  return grid;
+}
+
 template <typename TGrid>
 SparseWarpResult
 WarpTypedGrid(const TGrid & input,
@@ -580,11 +595,7 @@ WarpTypedGrid(const TGrid & input,
         }
       }
     });
-  jacobianTree->topologyIntersection(output->tree());
-  openvdb::tools::pruneInactive(*jacobianTree);
-  result.JacobianDeterminant = openvdb::FloatGrid::create(jacobianTree);
-  result.JacobianDeterminant->setTransform(transform.copy());
-  result.JacobianDeterminant->setName("jacobian_determinant");
+  result.JacobianDeterminant = GridOnActiveVoxels<openvdb::FloatGrid>(jacobianTree, *output, "jacobian_determinant");
   result.JacobianDeterminant->setGridClass(openvdb::GRID_FOG_VOLUME);
   for (auto value = result.JacobianDeterminant->cbeginValueOn(); value; ++value)
   {
@@ -595,11 +606,7 @@ WarpTypedGrid(const TGrid & input,
   }
   if (displacementTree)
   {
-    displacementTree->topologyIntersection(output->tree());
-    openvdb::tools::pruneInactive(*displacementTree);
-    result.Displacement = openvdb::Vec3fGrid::create(displacementTree);
-    result.Displacement->setTransform(transform.copy());
-    result.Displacement->setName("displacement");
+    result.Displacement = GridOnActiveVoxels<openvdb::Vec3fGrid>(displacementTree, *output, "displacement");
     result.Displacement->setVectorType(openvdb::VEC_CONTRAVARIANT_ABSOLUTE);
   }
   result.Output = output;

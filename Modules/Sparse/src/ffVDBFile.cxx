@@ -12,8 +12,19 @@ namespace foldfree
 {
 namespace
 {
+void
+CheckReadable(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  if (!std::filesystem::is_regular_file(path) || !file)
+  {
+    throw InputError(path + ": cannot read the file (missing or not readable)");
+  }
+}
+} // namespace
+
 std::string
-GridClassName(openvdb::GridClass gridClass)
+VDBGridClassName(openvdb::GridClass gridClass)
 {
   switch (gridClass)
   {
@@ -27,17 +38,6 @@ GridClassName(openvdb::GridClass gridClass)
       return "unknown";
   }
 }
-
-void
-CheckReadable(const std::string & path)
-{
-  std::ifstream file(path, std::ios::binary);
-  if (!std::filesystem::is_regular_file(path) || !file)
-  {
-    throw InputError(path + ": cannot read the file (missing or not readable)");
-  }
-}
-} // namespace
 
 void
 InitializeOpenVDB()
@@ -62,7 +62,7 @@ ListVDBGrids(const std::string & path)
       VDBGridInformation information;
       information.Name = grid->getName();
       information.Type = grid->type();
-      information.Class = GridClassName(grid->getGridClass());
+      information.Class = VDBGridClassName(grid->getGridClass());
       if (const auto count = grid->getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_VOXEL_COUNT))
       {
         information.ActiveVoxels = count->value();

@@ -125,6 +125,22 @@ ToMatrix(const std::vector<PointType> & points)
   return matrix;
 }
 
+// max over the points and axes of |output point - positions row|: the filter's result against the library's.
+double
+LargestPointDifference(const MeshType * output, const PointMatrix<3> & positions)
+{
+  double difference = 0.0;
+  for (Eigen::Index v = 0; v < positions.rows(); ++v)
+  {
+    const PointType p = output->GetPoint(static_cast<MeshType::PointIdentifier>(v));
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      difference = std::max(difference, std::abs(p[d] - positions(v, d)));
+    }
+  }
+  return difference;
+}
+
 FoldoverFreeDeformationOptions
 BoxOptions()
 {
@@ -245,16 +261,7 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, MatchesDeformTetrahedralMesh)
   const TetrahedralMeshDeformationResult reference =
     DeformTetrahedralMesh(mesh, ToMatrix(source), ToMatrix(target), options);
   ASSERT_EQ(output->GetNumberOfPoints(), static_cast<std::size_t>(mesh.Vertices.rows()));
-  double difference = 0.0;
-  for (Eigen::Index v = 0; v < mesh.Vertices.rows(); ++v)
-  {
-    const PointType p = output->GetPoint(static_cast<MeshType::PointIdentifier>(v));
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      difference = std::max(difference, std::abs(p[d] - reference.Deformation.Positions(v, d)));
-    }
-  }
-  EXPECT_LE(difference, 1e-12);
+  EXPECT_LE(LargestPointDifference(output, reference.Deformation.Positions), 1e-12);
   EXPECT_GT((reference.Deformation.Positions - mesh.Vertices).cwiseAbs().maxCoeff(), 1.0) << "nothing moved";
 
   // Cells and cell data are the input's.
@@ -351,16 +358,7 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, CarriesTriangleCellsAlong)
   // The triangles change nothing: the same deformation as without them.
   const TetrahedralMeshDeformationResult reference =
     DeformTetrahedralMesh(mesh, ToMatrix(source), ToMatrix(target), BoxOptions());
-  double difference = 0.0;
-  for (Eigen::Index v = 0; v < mesh.Vertices.rows(); ++v)
-  {
-    const PointType p = output->GetPoint(static_cast<MeshType::PointIdentifier>(v));
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      difference = std::max(difference, std::abs(p[d] - reference.Deformation.Positions(v, d)));
-    }
-  }
-  EXPECT_LE(difference, 1e-12);
+  EXPECT_LE(LargestPointDifference(output, reference.Deformation.Positions), 1e-12);
   EXPECT_EQ(filter->GetResult().InvertedTetrahedra, 0);
 }
 

@@ -260,6 +260,29 @@ WarpLabelsFoldoverFree(const LabelImageType * labels, const Landmarks & landmark
   return warp;
 }
 
+/** What holds of the foldover-free warp in every case here: converged, no voxel folded (analytically and by
+ * central differences), every landmark within 1e-3 mm, the unwarped surface's vertices moved without
+ * self-intersection, and a closed label surface. */
+void
+ExpectFoldoverFree(const FoldFreeLabelWarp & warp,
+                   const Landmarks & landmarks,
+                   const foldfree::SurfaceCheckReport & movedVertices)
+{
+  ASSERT_TRUE(warp.Filter->GetConverged()) << warp.Filter->GetStopReason();
+  EXPECT_EQ(warp.Filter->GetFoldedVoxels(), 0u);
+  EXPECT_GT(warp.Filter->GetMinimumJacobianDeterminant(), 0.0);
+  EXPECT_EQ(warp.Analysis->GetCentralDifferenceFoldedVoxels(), 0u);
+  EXPECT_EQ(movedVertices.SelfIntersectingPairs, 0);
+  for (std::size_t k = 0; k < landmarks.Fixed.size(); ++k)
+  {
+    EXPECT_LT(warp.Filter->GetTransform()->TransformPoint(landmarks.Fixed[k]).EuclideanDistanceTo(landmarks.Moving[k]),
+              1e-3)
+      << "landmark " << k;
+  }
+  EXPECT_TRUE(warp.Surface.Closed);
+}
+
+
 } // namespace
 
 TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
@@ -338,7 +361,6 @@ TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
   const FoldFreeLabelWarp warp = WarpLabelsFoldoverFree(labels, landmarks);
   const FilterType::Pointer & filter = warp.Filter;
   const foldfree::SurfaceCheckReport & foldFree = warp.Surface;
-  const AnalysisType::Pointer & ffAnalysis = warp.Analysis;
   // The same maps applied to the vertices of the unwarped surface: a folding map makes it self-intersect.
   const foldfree::TriangleSurface surface =
     foldfree::ExtractLabelSurface(foldfree::ScalarVolumeFromImage(labels.GetPointer()), PrecentralL);
@@ -373,17 +395,7 @@ TEST(PrecentralFold, ThinPlateSplineFoldsTheSurfaceFoldoverFreeMapDoesNot)
   // 0.15, the boundary is sheared into filaments thinner than a voxel and nearest-neighbour sampling breaks them
   // into single-voxel islands (measured: 5 components, chi 10, as for the thin-plate spline). A diffeomorphism keeps
   // the topology of the continuous region, not of its voxelisation.
-  ASSERT_TRUE(filter->GetConverged()) << filter->GetStopReason();
-  EXPECT_EQ(filter->GetFoldedVoxels(), 0u);
-  EXPECT_GT(filter->GetMinimumJacobianDeterminant(), 0.0);
-  EXPECT_EQ(ffAnalysis->GetCentralDifferenceFoldedVoxels(), 0u);
-  EXPECT_EQ(ffVertices.SelfIntersectingPairs, 0);
-  for (std::size_t k = 0; k < landmarks.Fixed.size(); ++k)
-  {
-    EXPECT_LT(filter->GetTransform()->TransformPoint(landmarks.Fixed[k]).EuclideanDistanceTo(landmarks.Moving[k]), 1e-3)
-      << "landmark " << k;
-  }
-  EXPECT_TRUE(foldFree.Closed);
+  ASSERT_NO_FATAL_FAILURE(ExpectFoldoverFree(warp, landmarks, ffVertices));
   EXPECT_EQ(foldFree.NonManifoldEdges, 0);
   EXPECT_EQ(foldFree.SelfIntersectingPairs, 0);
 }
@@ -456,7 +468,6 @@ TEST(PrecentralFold, BSplineFreeFormDeformationFoldsTheSurfaceFoldoverFreeMapDoe
   const FoldFreeLabelWarp warp = WarpLabelsFoldoverFree(labels, landmarks);
   const FilterType::Pointer & filter = warp.Filter;
   const foldfree::SurfaceCheckReport & foldFree = warp.Surface;
-  const AnalysisType::Pointer & ffAnalysis = warp.Analysis;
   const foldfree::TriangleSurface surface =
     foldfree::ExtractLabelSurface(foldfree::ScalarVolumeFromImage(labels.GetPointer()), PrecentralL);
   const foldfree::SurfaceCheckReport ffdVertices = foldfree::CheckSurface(WarpVertices(surface, *ffd));
@@ -516,17 +527,7 @@ TEST(PrecentralFold, BSplineFreeFormDeformationFoldsTheSurfaceFoldoverFreeMapDoe
   EXPECT_GT(ffdVertices.SelfIntersectingPairs, 0);
 
   // The foldover-free map reaches the landmark with det J > 0 everywhere, and its label map keeps the topology.
-  ASSERT_TRUE(filter->GetConverged()) << filter->GetStopReason();
-  EXPECT_EQ(filter->GetFoldedVoxels(), 0u);
-  EXPECT_GT(filter->GetMinimumJacobianDeterminant(), 0.0);
-  EXPECT_EQ(ffAnalysis->GetCentralDifferenceFoldedVoxels(), 0u);
-  EXPECT_EQ(ffVertices.SelfIntersectingPairs, 0);
-  for (std::size_t k = 0; k < landmarks.Fixed.size(); ++k)
-  {
-    EXPECT_LT(filter->GetTransform()->TransformPoint(landmarks.Fixed[k]).EuclideanDistanceTo(landmarks.Moving[k]), 1e-3)
-      << "landmark " << k;
-  }
-  EXPECT_TRUE(foldFree.Closed);
+  ASSERT_NO_FATAL_FAILURE(ExpectFoldoverFree(warp, landmarks, ffVertices));
   EXPECT_EQ(foldFree.Components, original.Components);
   EXPECT_EQ(foldFree.EulerCharacteristic, original.EulerCharacteristic);
   EXPECT_EQ(foldFree.NonManifoldEdges, 0);
