@@ -28,6 +28,12 @@ if(FOLDFREE_MODULE_Sparse AND FOLDFREE_MODULE_Registration)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Sparse)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_SPARSE)
 endif()
+# texmap needs Parameterization, Visualization (mesh files) and ITK (its PNG).
+if(FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  target_sources(FoldFreeApplications PRIVATE src/ffTexMapCommand.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Parameterization)
+  target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_PARAMETERIZATION)
+endif()
 # tetwarp needs TetMesh (TetGen, VTK, and ITK for the mesh filter).
 if(FOLDFREE_MODULE_TetMesh)
   target_sources(FoldFreeApplications PRIVATE src/ffTetWarpCommand.cxx)

@@ -10,6 +10,9 @@
 #ifdef FOLDFREE_HAS_TETMESH
 #  include "ffTetWarpCommand.h"
 #endif
+#ifdef FOLDFREE_HAS_PARAMETERIZATION
+#  include "ffTexMapCommand.h"
+#endif
 #ifdef FOLDFREE_HAS_VISUALIZATION
 #  include "ffIsosurfaceCommand.h"
 #endif
@@ -38,6 +41,9 @@ constexpr Subcommand Subcommands[] = {
   { "isosurface",
     foldfree::RunIsosurfaceCommand,
     "surface of a label or threshold, its topology and self-intersections" },
+#endif
+#ifdef FOLDFREE_HAS_PARAMETERIZATION
+  { "texmap", foldfree::RunTexMapCommand, "texture-map a disk-like mesh onto constraints without a flipped triangle" },
 #endif
 #ifdef FOLDFREE_HAS_TETMESH
   { "tetwarp", foldfree::RunTetWarpCommand, "tetrahedralize (TetGen) and deform a tet mesh without inverting a tet" },

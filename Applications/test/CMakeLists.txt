@@ -21,6 +21,12 @@ if(FOLDFREE_MODULE_Sparse AND FOLDFREE_MODULE_Registration)
     SOURCES ffWarpVDBCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 endif()
+if(FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  # --render needs an X display.
+  foldfree_add_gtest_driver(Applications NAME TexMap NEEDS_DISPLAY
+    SOURCES ffTexMapCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+endif()
 if(FOLDFREE_MODULE_TetMesh)
   foldfree_add_gtest_driver(Applications NAME TetWarp
     SOURCES ffTetWarpCommandGTest.cxx

@@ -1,7 +1,8 @@
 # FoldFreeVisualization: see module.cmake for what the module is. VTK stays behind the .cxx files (the public
 # headers hold Eigen types only), and only the files that need it include it: ffSurfaceIO.cxx (readers, writers) and
-# ffVolumeSurface.cxx (flying edges, smoothing), ffSurfaceRendering.cxx (offscreen OpenGL pictures) and ffSliceImage.cxx
-# (PNG slices). The .off format and the surface checks are plain C++.
+# ffVolumeSurface.cxx (flying edges, smoothing), ffSurfaceRendering.cxx (offscreen OpenGL pictures),
+# ffTexturedSurfaceRendering.cxx (texture-mapped pictures, texture files) and ffSliceImage.cxx (PNG slices). The .off
+# format and the surface checks are plain C++.
 find_package(X11 REQUIRED)
 add_library(FoldFreeVisualization
   src/ffSurfaceTextFiles.cxx
@@ -11,6 +12,7 @@ add_library(FoldFreeVisualization
   src/ffSurfaceChecks.cxx
   src/ffVolumeSurface.cxx
   src/ffSurfaceRendering.cxx
+  src/ffTexturedSurfaceRendering.cxx
   src/ffSliceImage.cxx)
 add_library(FoldFree::Visualization ALIAS FoldFreeVisualization)
 target_include_directories(FoldFreeVisualization PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,6 @@
 #include "ffLandmarkPairTable.h"
 #include "ffAtomicOutputFile.h"
+#include "ffCSVFields.h"
 #include "ffInputError.h"
 
 #include <cerrno>
@@ -15,40 +16,6 @@ namespace foldfree
 {
 namespace
 {
-std::string
-Trim(const std::string & text)
-{
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos)
-  {
-    return {};
-  }
-  const auto last = text.find_last_not_of(" \t\r");
-  std::string trimmed = text.substr(first, last - first + 1);
-  if (trimmed.size() >= 2 && trimmed.front() == '"' && trimmed.back() == '"')
-  {
-    trimmed = trimmed.substr(1, trimmed.size() - 2);
-  }
-  return trimmed;
-}
-
-std::vector<std::string>
-SplitFields(const std::string & line)
-{
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream stream(line);
-  while (std::getline(stream, field, ','))
-  {
-    fields.push_back(Trim(field));
-  }
-  if (!line.empty() && line.back() == ',')
-  {
-    fields.emplace_back();
-  }
-  return fields;
-}
-
 constexpr const char * Axes[] = { "x", "y", "z" };
 } // namespace
 
@@ -72,20 +39,9 @@ ReadLandmarkPairTable(const std::string & path)
     throw InputError(message.str());
   };
 
-  std::string line;
   std::size_t lineNumber = 0;
   std::vector<std::string> header;
-  while (std::getline(file, line))
-  {
-    ++lineNumber;
-    const std::string trimmed = Trim(line);
-    if (trimmed.empty() || trimmed.front() == '#')
-    {
-      continue;
-    }
-    header = SplitFields(trimmed);
-    break;
-  }
+  ReadCSVRecord(file, lineNumber, header);
   if (header.empty())
   {
     fail(0, "no header row (expected fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z)");
@@ -120,15 +76,9 @@ ReadLandmarkPairTable(const std::string & path)
   const auto labelColumn = columns.find("label");
 
   std::vector<std::vector<double>> rows;
-  while (std::getline(file, line))
+  std::vector<std::string> fields;
+  while (ReadCSVRecord(file, lineNumber, fields))
   {
-    ++lineNumber;
-    const std::string trimmed = Trim(line);
-    if (trimmed.empty() || trimmed.front() == '#')
-    {
-      continue;
-    }
-    const std::vector<std::string> fields = SplitFields(trimmed);
     if (fields.size() != header.size())
     {
       fail(lineNumber, std::to_string(fields.size()) + " fields, but the header has " + std::to_string(header.size()));

@@ -24,29 +24,20 @@
 #include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
 
-#include <X11/Xlib.h>
+#include "ffDisplayConnection.h"
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
-#include <thread>
 #include <utility>
 #include <vector>
 
 namespace foldfree
 {
-
-namespace detail
-{
-// Defined in ffSliceImage.cxx.
-void
-WritePNGStaged(vtkImageData * image, const std::string & path);
-} // namespace detail
 
 namespace
 {
@@ -123,24 +114,7 @@ MakeTable(double tableMinimum, double minimum, double maximum, bool highlight, d
 vtkSmartPointer<vtkPolyData>
 ToPolyData(const RenderedSurface & rendered)
 {
-  const TriangleSurface & surface = rendered.Surface;
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(surface.Vertices.rows());
-  for (Eigen::Index v = 0; v < surface.Vertices.rows(); ++v)
-  {
-    points->SetPoint(v, surface.Vertices(v, 0), surface.Vertices(v, 1), surface.Vertices(v, 2));
-  }
-  vtkNew<vtkCellArray> triangles;
-  triangles->AllocateExact(surface.Triangles.rows(), 3 * surface.Triangles.rows());
-  for (Eigen::Index t = 0; t < surface.Triangles.rows(); ++t)
-  {
-    const vtkIdType ids[3] = { surface.Triangles(t, 0), surface.Triangles(t, 1), surface.Triangles(t, 2) };
-    triangles->InsertNextCell(3, ids);
-  }
-  auto polyData = vtkSmartPointer<vtkPolyData>::New();
-  polyData->SetPoints(points);
-  polyData->SetPolys(triangles);
+  const vtkSmartPointer<vtkPolyData> polyData = detail::SurfacePolyData(rendered.Surface);
   if (rendered.Scalars.size() > 0)
   {
     vtkNew<vtkDoubleArray> scalars;
@@ -164,28 +138,13 @@ ValidateSurfaces(const std::vector<RenderedSurface> & surfaces,
   {
     throw InputError(path + ": no surfaces to render");
   }
-  if (options.Width < 1 || options.Height < 1 || options.Width > 16384 || options.Height > 16384)
-  {
-    throw InputError(path + ": the picture size must be 1 to 16384 pixels a side, not " +
-                     std::to_string(options.Width) + " x " + std::to_string(options.Height));
-  }
+  detail::CheckPictureSize(options.Width, options.Height, path);
   for (std::size_t s = 0; s < surfaces.size(); ++s)
   {
     const RenderedSurface & rendered = surfaces[s];
     const std::string which = path + ": surface " + std::to_string(s + 1) + " of " + std::to_string(surfaces.size());
     const Eigen::Index vertices = rendered.Surface.Vertices.rows();
-    if (rendered.Surface.Triangles.rows() == 0 || vertices == 0)
-    {
-      throw InputError(which + " has no triangles");
-    }
-    if (!rendered.Surface.Vertices.allFinite())
-    {
-      throw InputError(which + " has a vertex that is not finite");
-    }
-    if (rendered.Surface.Triangles.minCoeff() < 0 || rendered.Surface.Triangles.maxCoeff() >= vertices)
-    {
-      throw InputError(which + " has a triangle index outside 0.." + std::to_string(vertices - 1));
-    }
+    detail::CheckRenderedSurface(rendered.Surface, which);
     if (rendered.Scalars.size() != 0 && rendered.Scalars.size() != vertices)
     {
       throw InputError(which + " has " + std::to_string(rendered.Scalars.size()) + " scalars for " +
@@ -198,45 +157,11 @@ ValidateSurfaces(const std::vector<RenderedSurface> & surfaces,
   }
 }
 
-/** A connection to `display`, retried for about a second: a virtual X server that has just started (xvfb-run)
- * refused a second connection now and then while the machine was loaded ("bad X server connection", after which
- * VTK aborts the process), so the render windows get this connection instead of opening their own. */
-Display *
-OpenDisplay(const std::string & display)
-{
-  for (int attempt = 0; attempt < 20; ++attempt)
-  {
-    if (Display * connection = XOpenDisplay(display.c_str()))
-    {
-      return connection;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return nullptr;
-}
-
-/** Closes the connection after the window that uses it is gone (declared before the window). */
-struct DisplayConnection
-{
-  explicit DisplayConnection(const std::string & display) : Connection(OpenDisplay(display)) {}
-  ~DisplayConnection()
-  {
-    if (Connection)
-    {
-      XCloseDisplay(Connection);
-    }
-  }
-  DisplayConnection(const DisplayConnection &) = delete;
-  DisplayConnection &
-  operator=(const DisplayConnection &) = delete;
-  Display * Connection;
-};
-
 /** The answer of CanRenderOffscreen for one value of DISPLAY: trying a window costs tens of milliseconds. */
 std::pair<bool, std::string>
 ProbeDisplay(const std::string & display)
 {
-  const DisplayConnection connection(display);
+  const detail::DisplayConnection connection(display);
   if (connection.Connection == nullptr)
   {
     return { false, "cannot connect to the X display '" + display + "'; run under xvfb-run -a" };
@@ -257,6 +182,114 @@ ProbeDisplay(const std::string & display)
 }
 
 } // namespace
+
+namespace detail
+{
+
+void
+CheckPictureSize(int width, int height, const std::string & path)
+{
+  if (width < 1 || height < 1 || width > 16384 || height > 16384)
+  {
+    throw InputError(path + ": the picture size must be 1 to 16384 pixels a side, not " + std::to_string(width) +
+                     " x " + std::to_string(height));
+  }
+}
+
+void
+CheckRenderedSurface(const TriangleSurface & surface, const std::string & which)
+{
+  const Eigen::Index vertices = surface.Vertices.rows();
+  if (surface.Triangles.rows() == 0 || vertices == 0)
+  {
+    throw InputError(which + " has no triangles");
+  }
+  if (!surface.Vertices.allFinite())
+  {
+    throw InputError(which + " has a vertex that is not finite");
+  }
+  if (surface.Triangles.minCoeff() < 0 || surface.Triangles.maxCoeff() >= vertices)
+  {
+    throw InputError(which + " has a triangle index outside 0.." + std::to_string(vertices - 1));
+  }
+}
+
+void
+CheckCanRenderTo(const std::string & path)
+{
+  const std::filesystem::path target(path);
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error))
+  {
+    throw InputError(path + ": cannot write the picture: the folder '" + folder.string() + "' does not exist");
+  }
+  std::string reason;
+  if (!CanRenderOffscreen(reason))
+  {
+    throw InputError(path + ": cannot render: " + reason);
+  }
+}
+
+vtkSmartPointer<vtkPolyData>
+SurfacePolyData(const TriangleSurface & surface)
+{
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(surface.Vertices.rows());
+  for (Eigen::Index v = 0; v < surface.Vertices.rows(); ++v)
+  {
+    points->SetPoint(v, surface.Vertices(v, 0), surface.Vertices(v, 1), surface.Vertices(v, 2));
+  }
+  vtkNew<vtkCellArray> triangles;
+  triangles->AllocateExact(surface.Triangles.rows(), 3 * surface.Triangles.rows());
+  for (Eigen::Index t = 0; t < surface.Triangles.rows(); ++t)
+  {
+    const vtkIdType ids[3] = { surface.Triangles(t, 0), surface.Triangles(t, 1), surface.Triangles(t, 2) };
+    triangles->InsertNextCell(3, ids);
+  }
+  auto polyData = vtkSmartPointer<vtkPolyData>::New();
+  polyData->SetPoints(points);
+  polyData->SetPolys(triangles);
+  return polyData;
+}
+
+void
+RenderOffscreenToPNG(vtkRenderer * renderer, int width, int height, const std::string & path)
+{
+  const char * displayName = std::getenv("DISPLAY");
+  const DisplayConnection connection(displayName ? displayName : "");
+  if (connection.Connection == nullptr)
+  {
+    throw InputError(path + ": cannot connect to the X display '" + std::string(displayName ? displayName : "") +
+                     "'; run under xvfb-run -a");
+  }
+  vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(connection.Connection);
+  window->SetOffScreenRendering(1);
+  window->SetSize(width, height);
+  window->SetMultiSamples(0);
+  window->AddRenderer(renderer);
+  window->Render();
+
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkImageData * image = grab->GetOutput();
+  int dimensions[3];
+  image->GetDimensions(dimensions);
+  if (dimensions[0] != width || dimensions[1] != height)
+  {
+    throw InputError(path + ": the render window gave " + std::to_string(dimensions[0]) + " x " +
+                     std::to_string(dimensions[1]) + " pixels instead of " + std::to_string(width) + " x " +
+                     std::to_string(height));
+  }
+  WritePNGStaged(image, path);
+}
+
+} // namespace detail
 
 CameraPreset
 ParseCameraPreset(const std::string & text, const std::string & option)
@@ -306,18 +339,7 @@ RenderSurfacesToPNG(const std::vector<RenderedSurface> & surfaces,
                     const std::string & path)
 {
   ValidateSurfaces(surfaces, options, path);
-  const std::filesystem::path target(path);
-  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::error_code error;
-  if (!std::filesystem::is_directory(folder, error))
-  {
-    throw InputError(path + ": cannot write the picture: the folder '" + folder.string() + "' does not exist");
-  }
-  std::string reason;
-  if (!CanRenderOffscreen(reason))
-  {
-    throw InputError(path + ": cannot render: " + reason);
-  }
+  detail::CheckCanRenderTo(path);
 
   // The colour range: the options' range, else that of all the scalars. With highlighting, the table reaches down to
   // the lowest scalar, so that values below the range but above HighlightBelow get the lowest colour and those at or
@@ -412,36 +434,7 @@ RenderSurfacesToPNG(const std::vector<RenderedSurface> & surfaces,
   camera->Zoom(1.3);
   renderer->ResetCameraClippingRange(bounds);
 
-  const char * displayName = std::getenv("DISPLAY");
-  const DisplayConnection connection(displayName ? displayName : "");
-  if (connection.Connection == nullptr)
-  {
-    throw InputError(path + ": cannot connect to the X display '" + std::string(displayName ? displayName : "") +
-                     "'; run under xvfb-run -a");
-  }
-  vtkNew<vtkRenderWindow> window;
-  window->SetDisplayId(connection.Connection);
-  window->SetOffScreenRendering(1);
-  window->SetSize(options.Width, options.Height);
-  window->SetMultiSamples(0);
-  window->AddRenderer(renderer);
-  window->Render();
-
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  vtkImageData * image = grab->GetOutput();
-  int dimensions[3];
-  image->GetDimensions(dimensions);
-  if (dimensions[0] != options.Width || dimensions[1] != options.Height)
-  {
-    throw InputError(path + ": the render window gave " + std::to_string(dimensions[0]) + " x " +
-                     std::to_string(dimensions[1]) + " pixels instead of " + std::to_string(options.Width) + " x " +
-                     std::to_string(options.Height));
-  }
-  detail::WritePNGStaged(image, path);
+  detail::RenderOffscreenToPNG(renderer, options.Width, options.Height, path);
 }
 
 } // namespace foldfree

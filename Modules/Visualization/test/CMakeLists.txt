@@ -8,7 +8,7 @@ target_include_directories(FoldFreeVisualizationGTestDriver PRIVATE ${CMAKE_CURR
 # The rendering tests need an X server for the offscreen OpenGL window: they run under `xvfb-run -a` where it is
 # installed, and skip naming the reason CanRenderOffscreen gives where no display can be made.
 foldfree_add_gtest_driver(Visualization NAME Rendering NEEDS_DISPLAY
-  SOURCES ffSurfaceRenderingGTest.cxx
+  SOURCES ffSurfaceRenderingGTest.cxx ffTexturedSurfaceRenderingGTest.cxx
   LIBRARIES FoldFree::Visualization VTK::IOImage VTK::CommonDataModel)
 
 # Fig. 4-5 on the AAL atlas's Precentral_L (Debian mricron-data): ITK's thin-plate spline against the foldover-free
