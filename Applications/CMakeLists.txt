@@ -30,9 +30,19 @@ if(FOLDFREE_MODULE_Sparse AND FOLDFREE_MODULE_Registration)
 endif()
 # texmap needs Parameterization, Visualization (mesh files) and ITK (its PNG).
 if(FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
-  target_sources(FoldFreeApplications PRIVATE src/ffTexMapCommand.cxx)
+  target_sources(FoldFreeApplications PRIVATE src/ffTexMapCommand.cxx src/ffMeshOverlayPNG.cxx)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Parameterization)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_PARAMETERIZATION)
+endif()
+# deform2d (and magnify) need ShapeDeformation, Parameterization's mesh helpers, Visualization (mesh files) and ITK.
+if(FOLDFREE_MODULE_ShapeDeformation AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  target_sources(FoldFreeApplications PRIVATE src/ffDeform2DCommand.cxx src/ffMagnifyCommand.cxx
+    src/ffPlanarImageWarp.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::ShapeDeformation)
+  target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_SHAPEDEFORMATION)
+  if(NOT FOLDFREE_MODULE_Parameterization)
+    target_sources(FoldFreeApplications PRIVATE src/ffMeshOverlayPNG.cxx)
+  endif()
 endif()
 # tetwarp needs TetMesh (TetGen, VTK, and ITK for the mesh filter).
 if(FOLDFREE_MODULE_TetMesh)

@@ -16,6 +16,10 @@
 #ifdef FOLDFREE_HAS_VISUALIZATION
 #  include "ffIsosurfaceCommand.h"
 #endif
+#ifdef FOLDFREE_HAS_SHAPEDEFORMATION
+#  include "ffDeform2DCommand.h"
+#  include "ffMagnifyCommand.h"
+#endif
 
 #include <cstring>
 #include <iostream>
@@ -44,6 +48,12 @@ constexpr Subcommand Subcommands[] = {
 #endif
 #ifdef FOLDFREE_HAS_PARAMETERIZATION
   { "texmap", foldfree::RunTexMapCommand, "texture-map a disk-like mesh onto constraints without a flipped triangle" },
+#endif
+#ifdef FOLDFREE_HAS_SHAPEDEFORMATION
+  { "deform2d", foldfree::RunDeform2DCommand, "deform a 2-D image, mesh or shape onto constraints without a flip" },
+  { "magnify",
+    foldfree::RunMagnifyCommand,
+    "enlarge a region of an image or video in place, blended by Poisson cloning" },
 #endif
 #ifdef FOLDFREE_HAS_TETMESH
   { "tetwarp", foldfree::RunTetWarpCommand, "tetrahedralize (TetGen) and deform a tet mesh without inverting a tet" },

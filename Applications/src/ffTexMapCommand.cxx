@@ -8,16 +8,13 @@
 #include "ffImageCommandSupport.h"
 #include "ffInputError.h"
 #include "ffIterationReport.h"
+#include "ffMeshOverlayPNG.h"
 #include "ffStretchMetrics.h"
 #include "ffSurfaceIO.h"
 #include "ffSurfaceRendering.h"
 #include "ffTextureFiles.h"
 #include "ffTexturedSurfaceRendering.h"
 #include "ffVersion.h"
-
-#include "itkImage.h"
-#include "itkImageFileWriter.h"
-#include "itkRGBPixel.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -49,114 +46,6 @@ struct TexMapSettings
   bool Quiet{ false };
 };
 
-using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
-
-// The parameterization drawn: triangle edges (grey; flipped triangles red), each constraint where it ended (blue) and
-// its target (a red ring), the unit square (light).
-void
-WriteParameterizationPNG(const std::string & stagedPath,
-                         const std::string & finalPath,
-                         const PointMatrix<2> & uv,
-                         const TriangleMatrix & triangles,
-                         const std::vector<int> & constraints,
-                         const PointMatrix<2> & targets)
-{
-  constexpr int Size = 1024;
-  Eigen::RowVector2d low(0.0, 0.0), high(1.0, 1.0);
-  for (Eigen::Index v = 0; v < uv.rows(); ++v)
-  {
-    low = low.cwiseMin(uv.row(v));
-    high = high.cwiseMax(uv.row(v));
-  }
-  const double extent = (high - low).maxCoeff() * 1.05;
-  const Eigen::RowVector2d origin = 0.5 * (low + high) - Eigen::RowVector2d::Constant(0.5 * extent);
-  auto image = RGBImage::New();
-  RGBImage::SizeType size;
-  size.Fill(Size);
-  image->SetRegions(size);
-  image->Allocate();
-  itk::RGBPixel<unsigned char> white;
-  white.Fill(255);
-  image->FillBuffer(white);
-  const auto pixel = [&](const Eigen::RowVector2d & p)
-  {
-    return Eigen::Vector2d((p.x() - origin.x()) / extent * (Size - 1),
-                           (1.0 - (p.y() - origin.y()) / extent) * (Size - 1));
-  };
-  const auto plot = [&](double x, double y, unsigned char r, unsigned char g, unsigned char b)
-  {
-    if (x < 0 || y < 0 || x > Size - 1 || y > Size - 1)
-    {
-      return;
-    }
-    RGBImage::IndexType index;
-    index[0] = itk::IndexValueType(std::lround(x));
-    index[1] = itk::IndexValueType(std::lround(y));
-    itk::RGBPixel<unsigned char> colour;
-    colour[0] = r, colour[1] = g, colour[2] = b;
-    image->SetPixel(index, colour);
-  };
-  const auto line =
-    [&](const Eigen::RowVector2d & a, const Eigen::RowVector2d & b, unsigned char r, unsigned char g, unsigned char bl)
-  {
-    const Eigen::Vector2d p = pixel(a), q = pixel(b);
-    const int steps = std::max(1, int(std::ceil((q - p).cwiseAbs().maxCoeff())));
-    for (int s = 0; s <= steps; ++s)
-    {
-      const Eigen::Vector2d x = p + (q - p) * (double(s) / steps);
-      plot(x.x(), x.y(), r, g, bl);
-    }
-  };
-  const Eigen::RowVector2d corners[4] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 } };
-  for (int c = 0; c < 4; ++c)
-  {
-    line(corners[c], corners[(c + 1) % 4], 170, 200, 255);
-  }
-  const Eigen::VectorXd areas = DoubleSignedAreas(uv, triangles);
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
-  {
-    const bool flipped = !(areas(t) > 0.0);
-    for (int c = 0; c < 3; ++c)
-    {
-      line(uv.row(triangles(t, c)),
-           uv.row(triangles(t, (c + 1) % 3)),
-           flipped ? 220 : 140,
-           flipped ? 0 : 140,
-           flipped ? 0 : 140);
-    }
-  }
-  for (std::size_t k = 0; k < constraints.size(); ++k)
-  {
-    const Eigen::Vector2d at = pixel(uv.row(constraints[k]));
-    const Eigen::Vector2d target = pixel(targets.row(Eigen::Index(k)));
-    for (int a = 0; a < 64; ++a)
-    {
-      const double angle = 2.0 * M_PI * a / 64.0;
-      plot(target.x() + 6.0 * std::cos(angle), target.y() + 6.0 * std::sin(angle), 220, 0, 0);
-    }
-    for (int dy = -3; dy <= 3; ++dy)
-    {
-      for (int dx = -3; dx <= 3; ++dx)
-      {
-        if (dx * dx + dy * dy <= 9)
-        {
-          plot(at.x() + dx, at.y() + dy, 0, 60, 220);
-        }
-      }
-    }
-  }
-  auto writer = itk::ImageFileWriter<RGBImage>::New();
-  writer->SetInput(image);
-  writer->SetFileName(stagedPath);
-  try
-  {
-    writer->Update();
-  }
-  catch (const itk::ExceptionObject & error)
-  {
-    throw InputError(finalPath + ": cannot write the picture (" + error.GetDescription() + ")");
-  }
-}
 } // namespace
 
 int
@@ -339,12 +228,21 @@ RunTexMapCommand(const std::vector<std::string> & args, std::ostream & out, std:
                        settings.Texture.empty() ? std::string() : std::filesystem::path(material).filename().string());
       if (!settings.PNG.empty())
       {
-        WriteParameterizationPNG(staged.Stage(settings.PNG),
-                                 settings.PNG,
-                                 result.UV,
-                                 result.Triangles,
-                                 constraints.Vertices,
-                                 constraints.Targets);
+        OverlayContent content;
+        content.ConstraintPositions.resize(constraints.Targets.rows(), 2);
+        for (std::size_t k = 0; k < constraints.Vertices.size(); ++k)
+        {
+          content.ConstraintPositions.row(Eigen::Index(k)) = result.UV.row(constraints.Vertices[k]);
+        }
+        content.Targets = constraints.Targets;
+        content.Frame.resize(4, 2);
+        content.Frame << 0, 0, 1, 0, 1, 1, 0, 1;
+        WriteMeshOverlayPNG(staged.Stage(settings.PNG),
+                            settings.PNG,
+                            OverlayView::FitTextureCoordinates(result.UV, 1024),
+                            result.UV,
+                            result.Triangles,
+                            content);
       }
       if (!settings.Render.empty())
       {

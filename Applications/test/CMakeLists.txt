@@ -27,6 +27,15 @@ if(FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_Visualization AND FOLDFR
     SOURCES ffTexMapCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 endif()
+if(FOLDFREE_MODULE_ShapeDeformation AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  # deform2d in-process: an image, a mesh and a shape end to end, and the bad-input cases.
+  foldfree_add_gtest_driver(Applications NAME Deform2D
+    SOURCES ffDeform2DCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+  foldfree_add_gtest_driver(Applications NAME Magnify
+    SOURCES ffMagnifyCommandGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+endif()
 if(FOLDFREE_MODULE_TetMesh)
   foldfree_add_gtest_driver(Applications NAME TetWarp
     SOURCES ffTetWarpCommandGTest.cxx

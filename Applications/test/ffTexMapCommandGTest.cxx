@@ -5,6 +5,7 @@
 #include "ffTexMapCommand.h"
 
 #include "ffCommandRun.h"
+#include "ffPictureTesting.h"
 #include "ffDiskEmbedding.h"
 #include "ffSurfaceIO.h"
 #include "ffSurfaceRendering.h"
@@ -26,35 +27,19 @@ namespace
 {
 namespace fs = std::filesystem;
 using foldfree::testing::CommandRun;
-using RGBImage = itk::Image<itk::RGBPixel<unsigned char>, 2>;
+using RGBImage = foldfree::testing::RGBPicture;
+using foldfree::testing::DistinctColours;
+
+RGBImage::Pointer
+ReadRGB(const fs::path & path)
+{
+  return foldfree::testing::ReadPicture<RGBImage>(path);
+}
 
 CommandRun
 RunTexMap(const std::vector<std::string> & args)
 {
   return foldfree::testing::RunCommand(foldfree::RunTexMapCommand, args);
-}
-
-RGBImage::Pointer
-ReadRGB(const fs::path & path)
-{
-  auto reader = itk::ImageFileReader<RGBImage>::New();
-  reader->SetFileName(path.string());
-  reader->Update();
-  return reader->GetOutput();
-}
-
-// Distinct colours of a picture, to tell a drawing from a blank one.
-std::size_t
-DistinctColours(const RGBImage * image)
-{
-  std::set<unsigned int> colours;
-  const auto * pixel = image->GetBufferPointer();
-  const std::size_t count = image->GetLargestPossibleRegion().GetNumberOfPixels();
-  for (std::size_t p = 0; p < count; ++p)
-  {
-    colours.insert(unsigned(pixel[p][0]) << 16 | unsigned(pixel[p][1]) << 8 | unsigned(pixel[p][2]));
-  }
-  return colours.size();
 }
 
 struct OBJ

@@ -45,6 +45,13 @@ SplitCSVFields(const std::string & line)
   return fields;
 }
 
+/** The message prefix of a table file's errors: "WHAT 'PATH'", with " line N" when `line` > 0, then ": ". */
+inline std::string
+CSVErrorPrefix(const std::string & what, const std::string & path, std::size_t line)
+{
+  return what + " '" + path + "'" + (line > 0 ? " line " + std::to_string(line) : std::string()) + ": ";
+}
+
 /** Reads the next record of a CSV stream into `fields` (SplitCSVFields), skipping blank lines and lines starting with
  * #; `lineNumber` counts every line read, so messages can name the record's line. False at the end of the stream. */
 inline bool

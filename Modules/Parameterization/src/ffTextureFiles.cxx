@@ -17,16 +17,13 @@ namespace foldfree
 TextureConstraints
 ReadTextureConstraints(const std::string & path)
 {
+  const auto fail = [&path](std::size_t line, const std::string & what)
+  { throw InputError(CSVErrorPrefix("constraints file", path, line) + what); };
   std::ifstream file(path);
   if (!file || !std::filesystem::is_regular_file(path))
   {
-    throw InputError("constraints file '" + path + "': cannot read it (missing or not readable)");
+    fail(0, "cannot read it (missing or not readable)");
   }
-  const auto fail = [&path](std::size_t line, const std::string & what)
-  {
-    throw InputError("constraints file '" + path + "'" + (line ? " line " + std::to_string(line) : std::string()) +
-                     ": " + what);
-  };
   std::size_t lineNumber = 0;
   std::map<std::string, std::size_t> columns;
   std::vector<int> vertices;

@@ -1,0 +1,43 @@
+#pragma once
+
+// Resampling a 2-D image through per-pixel source positions (backward mapping, Sec. 5.1), for deform2d and magnify.
+#include "ffPointMatrix.h"
+
+#include "itkImage.h"
+
+#include <string>
+#include <vector>
+
+namespace foldfree
+{
+
+using PlanarImage = itk::Image<float, 2>;
+
+enum class PlanarInterpolation
+{
+  Nearest,
+  Linear,
+  /** Cubic B-spline (ITK's BSplineInterpolateImageFunction, order 3). */
+  BSpline,
+  /** Windowed sinc, radius 4, Hamming window (ITK's WindowedSincInterpolateImageFunction). */
+  WindowedSinc
+};
+
+/** Parses nearest, linear, bspline, sinc; throws InputError naming `option`. */
+PlanarInterpolation
+ParsePlanarInterpolation(const std::string & text, const std::string & option);
+
+/** An image on `like`'s grid whose pixel (i, j) is `input` interpolated at the continuous index sources.row(j * width +
+ * i) (x = column, y = row); NaN sources and sources outside the input get `background`. Multi-threaded over rows. */
+PlanarImage::Pointer
+ResampleAtSources(const PlanarImage * input,
+                  const PointMatrix<2> & sources,
+                  const PlanarImage * like,
+                  PlanarInterpolation interpolation,
+                  double background);
+
+/** The grey values 0-255 of `image`, its range stretched (for overlay pictures), row by row from the top. */
+std::vector<unsigned char>
+GreyBytes(const PlanarImage * image);
+
+} // namespace foldfree

@@ -1,0 +1,3 @@
+foldfree_add_gtest_driver(ShapeDeformation
+  SOURCES ffJacobianBoundsGTest.cxx ffDiscreteHodgeDecompositionGTest.cxx ffShapeDeformationGTest.cxx ffPlanarMeshesGTest.cxx ffPoissonCloningGTest.cxx
+  LIBRARIES FoldFree::ShapeDeformation)
