@@ -31,6 +31,7 @@ set(FOLDFREE_EXTERNAL_PACKAGE_maxflow "libmaxflow-dev")
 set(FOLDFREE_EXTERNAL_PACKAGE_nanoflann "libnanoflann-dev")
 set(FOLDFREE_EXTERNAL_PACKAGE_CHOLMOD "libsuitesparse-dev")
 set(FOLDFREE_EXTERNAL_PACKAGE_benchmark "libbenchmark-dev")
+set(FOLDFREE_EXTERNAL_PACKAGE_CGAL "libcgal-dev")
 
 #[[
 foldfree_module(<Name>
@@ -157,6 +158,11 @@ macro(foldfree_find_external module external)
         set(_found FALSE)
       endif()
       set(_detail "")
+    elseif("${external}" STREQUAL "CGAL")
+      # Header-only CGAL 5.5 (its CGALConfig.cmake defines CGAL::CGAL with GMP/MPFR).
+      find_package(CGAL QUIET CONFIG)
+      set(_found ${CGAL_FOUND})
+      set(_detail " ${CGAL_VERSION}")
     elseif("${external}" STREQUAL "benchmark")
       find_package(benchmark QUIET CONFIG)
       set(_found ${benchmark_FOUND})

@@ -18,7 +18,7 @@ packages=(
   # TetMesh, Sparse (OpenVDB's CMake module needs Boost.Iostreams, which libopenvdb-dev does not pull in)
   libtet1.5-dev libopenvdb-dev libboost-iostreams-dev
   # Parameterization, ShapeDeformation, MeshProcessing helpers
-  libsuitesparse-dev libspectra-dev libmaxflow-dev libnanoflann-dev
+  libsuitesparse-dev libcgal-dev libspectra-dev libmaxflow-dev libnanoflann-dev
   # real test data: Colin27 + AAL atlas, ITK example images, CGAL's meshes
   mricron-data insighttoolkit5-examples libcgal-demo
 )

@@ -36,6 +36,13 @@ ResampleAtSources(const PlanarImage * input,
                   PlanarInterpolation interpolation,
                   double background);
 
+/** The boundary polygons of the shape `mask` > 0.5 (ITK's marching squares at 0.5 on the mask padded by one
+ * background pixel, so every contour closes; diagonal pixels connect), in pixel coordinates clamped to the pixel
+ * centres 0 .. size - 1, thinned to points about `spacing` apart along each contour. Throws InputError naming
+ * `context` when the mask has no shape. */
+std::vector<PointMatrix<2>>
+ShapeBoundaryPolygons(const PlanarImage * mask, double spacing, const std::string & context);
+
 /** The grey values 0-255 of `image`, its range stretched (for overlay pictures), row by row from the top. */
 std::vector<unsigned char>
 GreyBytes(const PlanarImage * image);

@@ -13,6 +13,7 @@
 #include "ffPlanarConstraintFile.h"
 #include "ffPlanarImageWarp.h"
 #include "ffPlanarMeshes.h"
+#include "ffShapeTriangulation.h"
 #include "ffSurfaceIO.h"
 #include "ffTriangleMeshBackwardMap.h"
 #include "ffVersion.h"
@@ -106,7 +107,8 @@ RunDeform2DCommand(const std::vector<std::string> & args, std::ostream & out, st
   auto * input = app.add_option_group("input", "What to deform (exactly one)");
   input->add_option("--image", settings.Image, "2-D image (.png .jpg .nii .mha ...), triangulated as a grid of --step");
   input->add_option("--mesh", settings.Mesh, "Planar triangle mesh (.obj .off .ply .vtp with z = 0)");
-  input->add_option("--shape", settings.Shape, "Binary 2-D image: the cells of the --step grid inside it (> 0)");
+  input->add_option(
+    "--shape", settings.Shape, "Binary 2-D image (> 0 inside): its outline triangulated, triangles about --step");
   input->require_option(1);
   app
     .add_option("--constraints",
@@ -121,7 +123,7 @@ RunDeform2DCommand(const std::vector<std::string> & args, std::ostream & out, st
                  settings.Report,
                  "JSON report: flipped_triangles, max_constraint_residual, iterations, distortion, baselines, timings");
   app.add_option("--png", settings.PNG, "Picture of the deformed mesh and the constraints (over the output image)");
-  app.add_option("--step", settings.Step, "Grid step in pixels for --image and --shape")
+  app.add_option("--step", settings.Step, "Grid step (--image) or largest triangle edge (--shape), in pixels")
     ->capture_default_str()
     ->check(CLI::Range(1.0, 1e6));
   app.add_option("--bound", settings.Bound, "Local step: rotation-stretch (Eq. 5.4) or alpha (Eq. 5.3)")
@@ -247,19 +249,10 @@ RunDeform2DCommand(const std::vector<std::string> & args, std::ostream & out, st
         }
         else
         {
-          const PlanarImage * mask = image.GetPointer();
-          mesh = TriangulateInsideGrid(
-            width,
-            height,
-            settings.Step,
-            [mask](double x, double y)
-            {
-              PlanarImage::IndexType index;
-              index[0] = itk::IndexValueType(std::lround(x));
-              index[1] = itk::IndexValueType(std::lround(y));
-              return mask->GetPixel(index) > 0.5f;
-            },
-            "--shape '" + settings.Shape + "'");
+          // The shape's boundary polygons, triangulated by constrained Delaunay refinement to --step (Sec. 5.1).
+          const std::string context = "--shape '" + settings.Shape + "'";
+          mesh = TriangulatePolygons(
+            ShapeBoundaryPolygons(image, std::clamp(0.5 * settings.Step, 1.0, 4.0), context), settings.Step, context);
         }
       }
       const double domain = (mesh.Vertices.colwise().maxCoeff() - mesh.Vertices.colwise().minCoeff()).maxCoeff();

@@ -3,6 +3,7 @@
 #include "ffInputError.h"
 
 #include "itkBSplineInterpolateImageFunction.h"
+#include "itkContourExtractor2DImageFilter.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkNearestNeighborInterpolateImageFunction.h"
 #include "itkWindowedSincInterpolateImageFunction.h"
@@ -105,6 +106,77 @@ ResampleAtSources(const PlanarImage * input,
                       }
                     });
   return output;
+}
+
+std::vector<PointMatrix<2>>
+ShapeBoundaryPolygons(const PlanarImage * mask, double spacing, const std::string & context)
+{
+  const auto size = mask->GetLargestPossibleRegion().GetSize();
+  auto padded = PlanarImage::New();
+  PlanarImage::SizeType paddedSize;
+  paddedSize[0] = size[0] + 2;
+  paddedSize[1] = size[1] + 2;
+  padded->SetRegions(paddedSize);
+  padded->Allocate();
+  padded->FillBuffer(0.0f);
+  const float * from = mask->GetBufferPointer();
+  float * to = padded->GetBufferPointer();
+  for (std::size_t y = 0; y < size[1]; ++y)
+  {
+    for (std::size_t x = 0; x < size[0]; ++x)
+    {
+      to[(y + 1) * paddedSize[0] + x + 1] = from[y * size[0] + x] > 0.5f ? 1.0f : 0.0f;
+    }
+  }
+  auto extractor = itk::ContourExtractor2DImageFilter<PlanarImage>::New();
+  extractor->SetInput(padded);
+  extractor->SetContourValue(0.5);
+  extractor->VertexConnectHighPixelsOn();
+  extractor->Update();
+  std::vector<PointMatrix<2>> polygons;
+  for (unsigned int n = 0; n < extractor->GetNumberOfIndexedOutputs(); ++n)
+  {
+    const auto * vertices = extractor->GetOutput(n)->GetVertexList();
+    std::vector<Eigen::RowVector2d> points;
+    double travelled = spacing;
+    Eigen::RowVector2d previous(NAN, NAN);
+    for (unsigned int k = 0; k < vertices->Size(); ++k)
+    {
+      const auto & vertex = vertices->ElementAt(k);
+      // The pad shifts indices by one; the half-pixel contour outside the border pixels is clamped onto them.
+      const Eigen::RowVector2d p(std::clamp(double(vertex[0]) - 1.0, 0.0, double(size[0]) - 1.0),
+                                 std::clamp(double(vertex[1]) - 1.0, 0.0, double(size[1]) - 1.0));
+      if (previous.allFinite())
+      {
+        travelled += (p - previous).norm();
+      }
+      previous = p;
+      if (travelled >= spacing)
+      {
+        points.push_back(p);
+        travelled = 0.0;
+      }
+    }
+    // A closed contour repeats its first point at the end.
+    while (points.size() > 1 && (points.back() - points.front()).norm() < 0.5 * spacing)
+    {
+      points.pop_back();
+    }
+    if (points.size() >= 3)
+    {
+      PointMatrix<2> polygon(Eigen::Index(points.size()), 2);
+      for (std::size_t k = 0; k < points.size(); ++k)
+      {
+        polygon.row(Eigen::Index(k)) = points[k];
+      }
+      polygons.push_back(polygon);
+    }
+  }
+  if (polygons.empty())
+  {
+    throw InputError(context + ": the mask has no shape (no pixel above 0.5, or only specks)");
+  }
+  return polygons;
 }
 
 std::vector<unsigned char>

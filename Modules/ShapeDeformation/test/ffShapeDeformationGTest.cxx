@@ -1,5 +1,6 @@
 // The foldover-free constrained deformation of Sec. 5.2.1 against the local/global baselines of Fig. 5-2/5-3.
 #include "ffFoldoverFreeShapeDeformation.h"
+#include "ffShapeTriangulation.h"
 #include "ffTriangleMeshBackwardMap.h"
 
 #include "ffDiskEmbedding.h"
@@ -355,5 +356,39 @@ TEST(BackwardMapPixels, RefusesMismatchedInput)
     2, [](double, double) { return true; }, unit, triangles);
   EXPECT_THROW(BackwardMapPixels(unit, unit.topRows(3), triangles, 4, 4), InputError);
   EXPECT_THROW(BackwardMapPixels(unit, unit, triangles, 0, 4), InputError);
+}
+
+// The constrained Delaunay triangulation of a square with a square hole: exact area (the outline is kept), no
+// triangle in the hole, no edge longer than asked, no angle below CGAL's 20.7-degree bound (minus rounding), and the
+// boundary made of the polygons' segments.
+TEST(TriangulatePolygons, ASquareWithAHoleIsMeshedInsideOnly)
+{
+  PointMatrix<2> outer(4, 2), hole(4, 2);
+  outer << 0, 0, 10, 0, 10, 10, 0, 10;
+  hole << 3, 3, 3, 6, 6, 6, 6, 3; // clockwise: orientation does not matter
+  const PlanarMesh mesh = TriangulatePolygons({ outer, hole }, 1.0, "square");
+  const Eigen::VectorXd areas = DoubleSignedAreas(mesh.Vertices, mesh.Triangles);
+  EXPECT_GT(areas.minCoeff(), 0.0);
+  EXPECT_NEAR(0.5 * areas.sum(), 100.0 - 9.0, 1e-9);
+  double smallest = M_PI, longest = 0.0;
+  for (Eigen::Index t = 0; t < mesh.Triangles.rows(); ++t)
+  {
+    Eigen::RowVector2d centroid = Eigen::RowVector2d::Zero();
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::RowVector2d a = mesh.Vertices.row(mesh.Triangles(t, c));
+      const Eigen::RowVector2d b = mesh.Vertices.row(mesh.Triangles(t, (c + 1) % 3));
+      const Eigen::RowVector2d d = mesh.Vertices.row(mesh.Triangles(t, (c + 2) % 3));
+      longest = std::max(longest, (b - a).norm());
+      smallest = std::min(smallest, std::acos((b - a).normalized().dot((d - a).normalized())));
+      centroid += a / 3.0;
+    }
+    EXPECT_FALSE(centroid.x() > 3 && centroid.x() < 6 && centroid.y() > 3 && centroid.y() < 6) << "triangle " << t;
+  }
+  EXPECT_LE(longest, 1.0 + 1e-9);
+  EXPECT_GE(smallest * 180.0 / M_PI, 20.0);
+  EXPECT_EQ(BoundaryLoops(mesh.Triangles, mesh.Vertices.rows(), "mesh").size(), 2u);
+  EXPECT_THROW(TriangulatePolygons({ outer.topRows(2) }, 1.0, "line"), InputError);
+  EXPECT_THROW(TriangulatePolygons({ outer }, 0.0, "size"), InputError);
 }
 } // namespace
