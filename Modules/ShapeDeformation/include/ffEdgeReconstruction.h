@@ -25,7 +25,8 @@ using TriangleJacobians = std::vector<Eigen::Matrix2d>;
 class EdgeReconstruction
 {
 public:
-  /** `fixed`: vertex indices held in Solve (may be empty). Throws InputError for an index out of range. */
+  /** `fixed`: vertex indices held in Solve (may be empty). `rest` and `triangles` are kept by reference and must
+   * outlive the object. Throws InputError for an index out of range. */
   EdgeReconstruction(const PointMatrix<2> & rest, const TriangleMatrix & triangles, const std::vector<int> & fixed);
   ~EdgeReconstruction();
   EdgeReconstruction(const EdgeReconstruction &) = delete;
