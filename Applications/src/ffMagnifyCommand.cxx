@@ -497,7 +497,7 @@ RunMagnifyCommand(const std::vector<std::string> & args, std::ostream & out, std
           << ", pasted " << frames[0]["seam_jump_pasted"].get<double>() << ", blended "
           << frames[0]["seam_jump"].get<double>() << "\n";
       PrintWrittenFiles(out,
-                        { { video ? "frames in" : "magnified", video ? settings.Output : settings.Output },
+                        { { video ? "frames in" : "magnified", settings.Output },
                           { "picture", settings.PNG },
                           { "report", settings.Report } });
       if (!deformation.Converged)

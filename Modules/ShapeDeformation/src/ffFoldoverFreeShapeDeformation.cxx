@@ -156,6 +156,8 @@ DeformShapeFoldoverFree(const PointMatrix<2> & rest,
   result.Positions = rest;
   PointMatrix<2> virtualTargets = targets;
   unsigned int stalled = 0;
+  // Deformed over rest area of every triangle of the current iterate, kept from the accepted step.
+  Eigen::ArrayXd ratios = Eigen::ArrayXd::Ones(triangles.rows());
   {
     // Where the as-rigid-as-possible deformation with the constraints fixed (Igarashi 2005, the initialization of
     // Sec. 5.2.2) flips nothing, it is the answer: exact, and as rigid as the constraints allow.
@@ -221,7 +223,6 @@ DeformShapeFoldoverFree(const PointMatrix<2> & rest,
     // if that is already smaller): the iterate does not creep towards degenerate triangles it could not leave.
     double fraction = 1.0;
     PointMatrix<2> next = reconstructed;
-    const Eigen::ArrayXd ratios = DoubleSignedAreas(result.Positions, triangles).array() / restAreas.array();
     const Eigen::ArrayXd floor = ratios.min(areaFloor);
     for (int halving = 0; halving < 40; ++halving)
     {
@@ -229,6 +230,7 @@ DeformShapeFoldoverFree(const PointMatrix<2> & rest,
       const Eigen::ArrayXd after = DoubleSignedAreas(next, triangles).array() / restAreas.array();
       if ((after > 0.0).all() && (after >= floor).all())
       {
+        ratios = after;
         break;
       }
       fraction *= 0.5;
@@ -254,7 +256,7 @@ DeformShapeFoldoverFree(const PointMatrix<2> & rest,
     record.Iteration = iteration;
     record.StepFraction = fraction;
     record.Residual = result.Residual;
-    record.MinimumAreaRatio = MinimumAreaRatio(restAreas, result.Positions, triangles);
+    record.MinimumAreaRatio = ratios.minCoeff();
     result.Iterations.push_back(record);
     if (options.Observer)
     {
