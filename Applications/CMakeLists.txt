@@ -50,6 +50,13 @@ if(FOLDFREE_MODULE_TetMesh)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::TetMeshITK)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_TETMESH)
 endif()
+# partition, smooth and skinslide need MeshProcessing and Visualization (mesh files).
+if(FOLDFREE_MODULE_MeshProcessing AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  target_sources(FoldFreeApplications PRIVATE src/ffFaceValuePictures.cxx src/ffMeshCommandSupport.cxx src/ffPartitionCommand.cxx src/ffSmoothCommand.cxx
+    src/ffSkinSlideCommand.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::MeshProcessing)
+  target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_MESHPROCESSING)
+endif()
 string(REPLACE ";" " " foldfreeModuleList "${FOLDFREE_ENABLED_MODULES}")
 target_compile_definitions(FoldFreeApplications PRIVATE
   FOLDFREE_VERSION="${PROJECT_VERSION}"

@@ -16,6 +16,9 @@
 #ifdef FOLDFREE_HAS_VISUALIZATION
 #  include "ffIsosurfaceCommand.h"
 #endif
+#ifdef FOLDFREE_HAS_MESHPROCESSING
+#  include "ffMeshProcessingCommands.h"
+#endif
 #ifdef FOLDFREE_HAS_SHAPEDEFORMATION
 #  include "ffDeform2DCommand.h"
 #  include "ffMagnifyCommand.h"
@@ -54,6 +57,13 @@ constexpr Subcommand Subcommands[] = {
   { "magnify",
     foldfree::RunMagnifyCommand,
     "enlarge a region of an image or video in place, blended by Poisson cloning" },
+#endif
+#ifdef FOLDFREE_HAS_MESHPROCESSING
+  { "partition",
+    foldfree::RunPartitionCommand,
+    "stretch / compression regions of a deformed mesh pair (normalized cut)" },
+  { "smooth", foldfree::RunSmoothCommand, "tangent-plane smoothing or curvature flow of a mesh, with its quality" },
+  { "skinslide", foldfree::RunSkinSlideCommand, "skin sliding: reshape the skinny triangles of a deformed mesh" },
 #endif
 #ifdef FOLDFREE_HAS_TETMESH
   { "tetwarp", foldfree::RunTetWarpCommand, "tetrahedralize (TetGen) and deform a tet mesh without inverting a tet" },

@@ -41,6 +41,16 @@ if(FOLDFREE_MODULE_TetMesh)
     SOURCES ffTetWarpCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 endif()
+if(FOLDFREE_MODULE_MeshProcessing AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
+  # partition, smooth and skinslide in-process on CGAL's hand.off, and the bad-input cases.
+  foldfree_add_gtest_driver(Applications NAME MeshProcessing
+    SOURCES ffMeshProcessingCommandsGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+  # --png needs an X display.
+  foldfree_add_gtest_driver(Applications NAME MeshProcessingPictures NEEDS_DISPLAY
+    SOURCES ffMeshProcessingPicturesGTest.cxx
+    LIBRARIES FoldFreeApplications)
+endif()
 
 # The installed command end to end, as the README runs it.
 add_test(NAME foldfree.Version COMMAND foldfree --version)

@@ -175,8 +175,10 @@ protected:
   static void
   SetUpTestSuite()
   {
-    s_Femur = new std::string(foldfree::testing::ExtractCGALMesh("femur.off", "TetWarpFemur"));
-    s_Directory = new fs::path(foldfree::testing::TestOutputDirectory("TetWarpFemurOutputs"));
+    s_Femur = new std::string(
+      foldfree::testing::ExtractCGALMesh("femur.off", foldfree::testing::SuiteOutputName("TetWarpFemur")));
+    s_Directory =
+      new fs::path(foldfree::testing::TestOutputDirectory(foldfree::testing::SuiteOutputName("TetWarpFemurOutputs")));
   }
   static void
   TearDownTestSuite()

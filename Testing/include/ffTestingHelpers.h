@@ -31,6 +31,21 @@ TestOutputDirectory(const std::string & name)
   return directory;
 }
 
+/** A suite-wide output folder name unique to this test process. CTest runs every discovered test in its own
+ * process, in parallel, so a folder shared by a suite would be removed by one process while another writes in
+ * it; the gtest filter names the test(s) this process runs. */
+inline std::string
+SuiteOutputName(const std::string & name)
+{
+  std::string filter = ::testing::GTEST_FLAG(filter);
+  for (char & c : filter)
+  {
+    const bool safe = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.';
+    c = safe ? c : '_';
+  }
+  return filter.empty() || filter == "_" ? name : name + "." + filter;
+}
+
 /** The installed path of `fileName` from Debian package `package` (`dpkg -L`), or "" if the package or
  * the file is not installed. Tests skip with GTEST_SKIP() naming the package when this is empty. */
 inline std::string

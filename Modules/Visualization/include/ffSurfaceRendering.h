@@ -27,6 +27,11 @@ enum class CameraPreset
 CameraPreset
 ParseCameraPreset(const std::string & text, const std::string & option);
 
+/** The patient-space direction that points to the right of a picture taken from `preset` (to lay surfaces side by
+ * side). */
+Eigen::Vector3d
+ScreenRightDirection(CameraPreset preset);
+
 /** \class RenderedSurface
  * \brief One surface of a picture: a fixed colour, or per-vertex scalars mapped through a colour map.
  * \ingroup FoldFreeVisualization

@@ -4,6 +4,8 @@
 #include "ffInputError.h"
 #include "ffSurfaceRendering.h"
 
+#include <Eigen/Geometry>
+
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -290,6 +292,14 @@ RenderOffscreenToPNG(vtkRenderer * renderer, int width, int height, const std::s
 }
 
 } // namespace detail
+
+Eigen::Vector3d
+ScreenRightDirection(CameraPreset preset)
+{
+  const PresetView view = ViewOf(preset);
+  // The camera looks along -Side; right = looking direction x up.
+  return (-view.Side).cross(view.Up);
+}
 
 CameraPreset
 ParseCameraPreset(const std::string & text, const std::string & option)
