@@ -130,12 +130,13 @@ InteriorVertices(const TriangleMatrix & patch)
 }
 
 /** Step (3)'s resampling mesh (Sec. 6.4.3): the smoothed Md of one patch resampled at the places of the smoothed M0's
- * vertices. Both patches go onto the unit square with the same four corners (the boundary vertices at the quarters of
- * the loop's arc length on M0); every interior vertex of M0's embedding is located in Md's embedding (nanoflann) and
- * takes the barycentric mix of Md's 3-D corners there. Written into `resampled` (global indices) for the patch's
- * interior vertices only; the boundary is kept. Returns false, writing nothing, for a patch that is not a disk with at
- * least four boundary vertices or whose embedding or point location fails: that patch keeps the identity
- * correspondence. */
+ * vertices. M0's patch goes onto the unit square (corners at the quarters of its boundary length) or, when no corners
+ * fit, the unit circle; Md's patch is embedded inside that same boundary (EmbedPatchWithBoundary), so the two domains
+ * coincide on it. Every interior vertex of M0's embedding is located in Md's (nanoflann) and takes the barycentric mix
+ * of Md's 3-D corners there. Written into `resampled` (global indices) for the patch's interior vertices only; the
+ * boundary is kept; `circles` counts the patches put on the circle. Returns false, writing nothing, for a patch that
+ * is not a disk with at least four boundary vertices or whose embedding or point location fails: that patch keeps the
+ * identity correspondence. */
 bool
 ResampleOnCommonSquare(const TriangleMatrix & patch,
                        const PointMatrix<3> & smoothedBefore,
