@@ -656,17 +656,18 @@ PartitionAndRefine(const PointMatrix<3> & before,
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 
   const int initialRegions = result.Regions;
+  const FaceDualGraph dual(triangles, before.rows());
   Eigen::VectorXi regions = initial;
   std::vector<bool> applied;
   for (const auto & [a, b] : pairs)
   {
-    if (RegionBoundaryEdgeCount(triangles, regions, a, b) == 0)
+    if (RegionBoundaryEdgeCount(dual, regions, a, b) == 0)
     {
       applied.push_back(false);
       continue;
     }
     const Eigen::VectorXi refined =
-      RefineRegionBoundary(before, triangles, regions, result.Attribute, a, b, options.RefinementRings, sigma);
+      RefineRegionBoundary(before, dual, regions, result.Attribute, a, b, options.RefinementRings, sigma);
     if (!(refined.array() == a).any() || !(refined.array() == b).any())
     {
       applied.push_back(false);
@@ -690,10 +691,10 @@ PartitionAndRefine(const PointMatrix<3> & before,
     RegionPairRefinement record;
     record.A = std::min(finalId[static_cast<std::size_t>(a)], finalId[static_cast<std::size_t>(b)]);
     record.B = std::max(finalId[static_cast<std::size_t>(a)], finalId[static_cast<std::size_t>(b)]);
-    record.LengthBefore = RegionBoundaryLength(before, triangles, initial, a, b);
-    record.EdgesBefore = RegionBoundaryEdgeCount(triangles, initial, a, b);
-    record.LengthAfter = RegionBoundaryLength(before, triangles, result.Region, record.A, record.B);
-    record.EdgesAfter = RegionBoundaryEdgeCount(triangles, result.Region, record.A, record.B);
+    record.LengthBefore = RegionBoundaryLength(before, dual, initial, a, b);
+    record.EdgesBefore = RegionBoundaryEdgeCount(dual, initial, a, b);
+    record.LengthAfter = RegionBoundaryLength(before, dual, result.Region, record.A, record.B);
+    record.EdgesAfter = RegionBoundaryEdgeCount(dual, result.Region, record.A, record.B);
     record.Applied = applied[k];
     result.Refinements.push_back(record);
   }

@@ -19,15 +19,6 @@ namespace foldfree
 namespace
 {
 
-/** One dual edge: two triangles sharing the mesh edge (v0, v1). */
-struct DualEdge
-{
-  int Face0;
-  int Face1;
-  int Vertex0;
-  int Vertex1;
-};
-
 void
 ValidateTriangles(const TriangleMatrix & triangles, Eigen::Index vertexCount, const std::string & context)
 {
@@ -53,10 +44,34 @@ ValidateTriangles(const TriangleMatrix & triangles, Eigen::Index vertexCount, co
   }
 }
 
-/** All dual edges (pairs of triangles sharing a mesh edge; all pairs at a non-manifold edge). */
-std::vector<DualEdge>
-BuildDualEdges(const TriangleMatrix & triangles)
+double
+EdgeLength(const PointMatrix<3> & vertices, const FaceDualGraph::Edge & edge)
 {
+  return (vertices.row(edge.Vertex0) - vertices.row(edge.Vertex1)).norm();
+}
+
+bool
+IsPair(int r0, int r1, int a, int b)
+{
+  return (r0 == a && r1 == b) || (r0 == b && r1 == a);
+}
+
+void
+CheckVertexRange(const FaceDualGraph & graph, Eigen::Index vertexCount, const std::string & context)
+{
+  if (graph.VertexEnd() > vertexCount)
+  {
+    throw InputError(context + ": the triangles use vertex " + std::to_string(graph.VertexEnd() - 1) + " of " +
+                     std::to_string(vertexCount));
+  }
+}
+
+} // namespace
+
+FaceDualGraph::FaceDualGraph(const TriangleMatrix & triangles, Eigen::Index vertexCount) : m_Faces(triangles.rows())
+{
+  ValidateTriangles(triangles, vertexCount, "FaceDualGraph");
+  m_VertexEnd = triangles.maxCoeff() + 1;
   std::unordered_map<std::uint64_t, std::vector<int>> edgeFaces;
   edgeFaces.reserve(static_cast<std::size_t>(triangles.rows()) * 2);
   for (Eigen::Index t = 0; t < triangles.rows(); ++t)
@@ -70,7 +85,7 @@ BuildDualEdges(const TriangleMatrix & triangles)
       edgeFaces[key].push_back(static_cast<int>(t));
     }
   }
-  std::vector<DualEdge> dual;
+  std::vector<Edge> & dual = m_Edges;
   dual.reserve(static_cast<std::size_t>(triangles.rows()) * 3 / 2);
   for (const auto & entry : edgeFaces)
   {
@@ -83,7 +98,7 @@ BuildDualEdges(const TriangleMatrix & triangles)
       {
         if (faces[i] != faces[j])
         {
-          dual.push_back(DualEdge{ faces[i], faces[j], v0, v1 });
+          dual.push_back(Edge{ faces[i], faces[j], v0, v1 });
         }
       }
     }
@@ -91,27 +106,18 @@ BuildDualEdges(const TriangleMatrix & triangles)
   // Deterministic order, independent of the hash map's iteration order.
   std::sort(dual.begin(),
             dual.end(),
-            [](const DualEdge & x, const DualEdge & y)
+            [](const Edge & x, const Edge & y)
             {
               return std::make_pair(std::make_pair(x.Face0, x.Face1), std::make_pair(x.Vertex0, x.Vertex1)) <
                      std::make_pair(std::make_pair(y.Face0, y.Face1), std::make_pair(y.Vertex0, y.Vertex1));
             });
-  return dual;
+  m_Incident.resize(static_cast<std::size_t>(m_Faces));
+  for (std::size_t e = 0; e < dual.size(); ++e)
+  {
+    m_Incident[static_cast<std::size_t>(dual[e].Face0)].push_back(static_cast<int>(e));
+    m_Incident[static_cast<std::size_t>(dual[e].Face1)].push_back(static_cast<int>(e));
+  }
 }
-
-double
-EdgeLength(const PointMatrix<3> & vertices, const DualEdge & edge)
-{
-  return (vertices.row(edge.Vertex0) - vertices.row(edge.Vertex1)).norm();
-}
-
-bool
-IsPair(int r0, int r1, int a, int b)
-{
-  return (r0 == a && r1 == b) || (r0 == b && r1 == a);
-}
-
-} // namespace
 
 Eigen::VectorXi
 RefineRegionBoundary(const PointMatrix<3> & vertices,
@@ -123,13 +129,27 @@ RefineRegionBoundary(const PointMatrix<3> & vertices,
                      int rings,
                      double sigma)
 {
+  return RefineRegionBoundary(
+    vertices, FaceDualGraph(triangles, vertices.rows()), regions, attribute, regionA, regionB, rings, sigma);
+}
+
+Eigen::VectorXi
+RefineRegionBoundary(const PointMatrix<3> & vertices,
+                     const FaceDualGraph & graph,
+                     const Eigen::VectorXi & regions,
+                     const Eigen::VectorXd & attribute,
+                     int regionA,
+                     int regionB,
+                     int rings,
+                     double sigma)
+{
   const std::string context = "RefineRegionBoundary";
-  ValidateTriangles(triangles, vertices.rows(), context);
+  CheckVertexRange(graph, vertices.rows(), context);
   if (!vertices.allFinite())
   {
     throw InputError(context + ": a vertex coordinate is NaN or infinite");
   }
-  const Eigen::Index faceCount = triangles.rows();
+  const Eigen::Index faceCount = graph.Faces();
   if (regions.size() != faceCount)
   {
     throw InputError(context + ": " + std::to_string(regions.size()) + " region labels for " +
@@ -164,19 +184,14 @@ RefineRegionBoundary(const PointMatrix<3> & vertices,
     }
   }
 
-  const std::vector<DualEdge> dual = BuildDualEdges(triangles);
-  std::vector<std::vector<int>> incident(static_cast<std::size_t>(faceCount));
-  for (std::size_t e = 0; e < dual.size(); ++e)
-  {
-    incident[static_cast<std::size_t>(dual[e].Face0)].push_back(static_cast<int>(e));
-    incident[static_cast<std::size_t>(dual[e].Face1)].push_back(static_cast<int>(e));
-  }
+  const std::vector<FaceDualGraph::Edge> & dual = graph.Edges();
+  const std::vector<std::vector<int>> & incident = graph.Incident();
   const auto inAB = [&](int f) { return regions(f) == regionA || regions(f) == regionB; };
 
   // Band: breadth-first search over faces of A and B from the faces touching the A-B boundary.
   std::vector<int> distance(static_cast<std::size_t>(faceCount), -1);
   std::deque<int> queue;
-  for (const DualEdge & edge : dual)
+  for (const FaceDualGraph::Edge & edge : dual)
   {
     if (IsPair(regions(edge.Face0), regions(edge.Face1), regionA, regionB))
     {
@@ -251,8 +266,8 @@ RefineRegionBoundary(const PointMatrix<3> & vertices,
   }
 
   using GraphType = maxflow::Graph<double, double, double>;
-  GraphType graph(static_cast<int>(bandFaces.size()), static_cast<int>(bandEdges.size()));
-  graph.add_node(static_cast<int>(bandFaces.size()));
+  GraphType flow(static_cast<int>(bandFaces.size()), static_cast<int>(bandEdges.size()));
+  flow.add_node(static_cast<int>(bandFaces.size()));
   double totalCapacity = 0.0;
   for (const std::size_t e : bandEdges)
   {
@@ -260,7 +275,7 @@ RefineRegionBoundary(const PointMatrix<3> & vertices,
     const double affinity = sigma > 0.0 ? std::exp(-difference * difference / (sigma * sigma)) : 1.0;
     const double capacity = EdgeLength(vertices, dual[e]) * affinity;
     totalCapacity += capacity;
-    graph.add_edge(
+    flow.add_edge(
       node[static_cast<std::size_t>(dual[e].Face0)], node[static_cast<std::size_t>(dual[e].Face1)], capacity, capacity);
   }
   const double infinite = 2.0 * totalCapacity + 1.0;
@@ -287,16 +302,16 @@ RefineRegionBoundary(const PointMatrix<3> & vertices,
     }
     if (tiedToA || tiedToB)
     {
-      graph.add_tweights(node[static_cast<std::size_t>(f)], tiedToA ? infinite : 0.0, tiedToB ? infinite : 0.0);
+      flow.add_tweights(node[static_cast<std::size_t>(f)], tiedToA ? infinite : 0.0, tiedToB ? infinite : 0.0);
     }
   }
-  graph.maxflow();
+  flow.maxflow();
   // The source side is the source search tree (nodes reachable from the source in the residual graph); every other
   // node goes to the sink. (Free nodes must all go the same way: a mix of them is not a minimum cut in general.)
   for (const int f : bandFaces)
   {
     refined(f) =
-      graph.what_segment(node[static_cast<std::size_t>(f)], GraphType::SINK) == GraphType::SOURCE ? regionA : regionB;
+      flow.what_segment(node[static_cast<std::size_t>(f)], GraphType::SINK) == GraphType::SOURCE ? regionA : regionB;
   }
   return refined;
 }
@@ -306,22 +321,20 @@ namespace
 
 /** The mesh edges (vertex pairs, each once) between a face of region a and a face of region b. */
 std::vector<std::pair<int, int>>
-RegionBoundaryEdges(const TriangleMatrix & triangles,
+RegionBoundaryEdges(const FaceDualGraph & graph,
                     const Eigen::VectorXi & regions,
                     int a,
                     int b,
-                    Eigen::Index vertexCount,
                     const std::string & context)
 {
-  ValidateTriangles(triangles, vertexCount, context);
-  if (regions.size() != triangles.rows())
+  if (regions.size() != graph.Faces())
   {
     throw InputError(context + ": " + std::to_string(regions.size()) + " region labels for " +
-                     std::to_string(triangles.rows()) + " triangles");
+                     std::to_string(graph.Faces()) + " triangles");
   }
   // An edge between several faces of a and b (non-manifold) is counted once.
   std::vector<std::pair<int, int>> edges;
-  for (const DualEdge & edge : BuildDualEdges(triangles))
+  for (const FaceDualGraph::Edge & edge : graph.Edges())
   {
     if (IsPair(regions(edge.Face0), regions(edge.Face1), a, b))
     {
@@ -342,8 +355,19 @@ RegionBoundaryLength(const PointMatrix<3> & vertices,
                      int a,
                      int b)
 {
+  return RegionBoundaryLength(vertices, FaceDualGraph(triangles, vertices.rows()), regions, a, b);
+}
+
+double
+RegionBoundaryLength(const PointMatrix<3> & vertices,
+                     const FaceDualGraph & graph,
+                     const Eigen::VectorXi & regions,
+                     int a,
+                     int b)
+{
+  CheckVertexRange(graph, vertices.rows(), "RegionBoundaryLength");
   double length = 0.0;
-  for (const auto & edge : RegionBoundaryEdges(triangles, regions, a, b, vertices.rows(), "RegionBoundaryLength"))
+  for (const auto & edge : RegionBoundaryEdges(graph, regions, a, b, "RegionBoundaryLength"))
   {
     length += (vertices.row(edge.first) - vertices.row(edge.second)).norm();
   }
@@ -353,7 +377,13 @@ RegionBoundaryLength(const PointMatrix<3> & vertices,
 int
 RegionBoundaryEdgeCount(const TriangleMatrix & triangles, const Eigen::VectorXi & regions, int a, int b)
 {
-  return static_cast<int>(RegionBoundaryEdges(triangles, regions, a, b, -1, "RegionBoundaryEdgeCount").size());
+  return RegionBoundaryEdgeCount(FaceDualGraph(triangles), regions, a, b);
+}
+
+int
+RegionBoundaryEdgeCount(const FaceDualGraph & graph, const Eigen::VectorXi & regions, int a, int b)
+{
+  return static_cast<int>(RegionBoundaryEdges(graph, regions, a, b, "RegionBoundaryEdgeCount").size());
 }
 
 } // namespace foldfree

@@ -14,6 +14,7 @@
 
 namespace
 {
+using foldfree::FaceDualGraph;
 using foldfree::InputError;
 using foldfree::PointMatrix;
 using foldfree::RefineRegionBoundary;
@@ -156,6 +157,34 @@ TEST(PartitionBoundaryRefinement, ZigZagBoundaryBecomesStraightAttributeEdge)
     }
   }
   EXPECT_GT(farFaces, faceCount / 2);
+
+  // The same on one FaceDualGraph built for the mesh (what PartitionAndRefine does for all its pairs).
+  const FaceDualGraph dual(grid.Triangles, grid.Vertices.rows());
+  EXPECT_EQ(RefineRegionBoundary(grid.Vertices, dual, regions, attribute, 0, 1), refined);
+  EXPECT_EQ(RegionBoundaryLength(grid.Vertices, dual, refined, 0, 1), lengthAfter);
+  EXPECT_EQ(RegionBoundaryEdgeCount(dual, refined, 0, 1), edgesAfter);
+}
+
+TEST(FaceDualGraph, TwoTrianglesShareOneEdge)
+{
+  TriangleMatrix triangles(2, 3);
+  triangles << 0, 1, 2, 0, 2, 3;
+  const FaceDualGraph dual(triangles, 4);
+  ASSERT_EQ(dual.Edges().size(), 1U);
+  EXPECT_EQ(dual.Edges()[0].Face0, 0);
+  EXPECT_EQ(dual.Edges()[0].Face1, 1);
+  EXPECT_EQ(dual.Edges()[0].Vertex0, 0);
+  EXPECT_EQ(dual.Edges()[0].Vertex1, 2);
+  EXPECT_EQ(dual.Incident()[0], std::vector<int>{ 0 });
+  EXPECT_EQ(dual.Incident()[1], std::vector<int>{ 0 });
+  EXPECT_EQ(dual.Faces(), 2);
+  EXPECT_EQ(dual.VertexEnd(), 4);
+  EXPECT_THROW(FaceDualGraph(triangles, 3), InputError);
+  PointMatrix<3> three = PointMatrix<3>::Zero(3, 3);
+  EXPECT_THROW(RegionBoundaryLength(three, dual, Eigen::VectorXi::Zero(2), 0, 1), InputError);
+  TriangleMatrix repeated = triangles;
+  repeated(1, 2) = 2;
+  EXPECT_THROW(FaceDualGraph{ repeated }, InputError);
 }
 
 TEST(PartitionBoundaryRefinement, OffsetBoundaryMovesOntoAttributeEdge)
