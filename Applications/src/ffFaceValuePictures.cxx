@@ -3,6 +3,8 @@
 #include "ffInputError.h"
 
 #include <algorithm>
+#include <utility>
+#include <vector>
 
 namespace foldfree
 {
@@ -13,6 +15,8 @@ RenderFaceValuesToPNG(const std::vector<FaceValueSurface> & surfaces,
                       const std::string & path)
 {
   const Eigen::Vector3d right = ScreenRightDirection(options.Camera);
+  // Each surface's extent along the picture's horizontal: [lowest, highest].
+  std::vector<std::pair<double, double>> extents;
   double widest = 0.0;
   for (const FaceValueSurface & s : surfaces)
   {
@@ -21,28 +25,23 @@ RenderFaceValuesToPNG(const std::vector<FaceValueSurface> & surfaces,
       throw InputError(path + ": " + std::to_string(s.Values.size()) + " values for " +
                        std::to_string(s.Surface.Triangles.rows()) + " triangles");
     }
-    if (s.Surface.Vertices.rows() > 0)
-    {
-      const Eigen::VectorXd along = s.Surface.Vertices * right;
-      widest = std::max(widest, along.maxCoeff() - along.minCoeff());
-    }
+    const Eigen::VectorXd along = s.Surface.Vertices * right;
+    extents.emplace_back(along.size() > 0 ? along.minCoeff() : 0.0, along.size() > 0 ? along.maxCoeff() : 0.0);
+    widest = std::max(widest, extents.back().second - extents.back().first);
   }
   std::vector<RenderedSurface> rendered;
   double next = 0.0;
-  for (const FaceValueSurface & s : surfaces)
+  for (std::size_t k = 0; k < surfaces.size(); ++k)
   {
+    const FaceValueSurface & s = surfaces[k];
+    const auto [lowest, highest] = extents[k];
     const Eigen::Index faces = s.Surface.Triangles.rows();
     RenderedSurface r;
     r.Surface.Vertices.resize(3 * faces, 3);
     r.Surface.Triangles.resize(faces, 3);
     r.Scalars.resize(3 * faces);
-    double shift = 0.0;
-    if (s.Surface.Vertices.rows() > 0)
-    {
-      const Eigen::VectorXd along = s.Surface.Vertices * right;
-      shift = next - along.minCoeff();
-      next += along.maxCoeff() - along.minCoeff() + 0.1 * widest;
-    }
+    const double shift = next - lowest;
+    next += highest - lowest + 0.1 * widest;
     for (Eigen::Index f = 0; f < faces; ++f)
     {
       for (int c = 0; c < 3; ++c)

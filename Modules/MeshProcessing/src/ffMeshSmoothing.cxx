@@ -326,7 +326,7 @@ TangentPlaneSmoothing(const PointMatrix<3> & vertices,
         const auto smallestAngle = [&](const Eigen::Vector3d & candidate, bool & oriented)
         {
           oriented = true;
-          double smallest = EIGEN_PI;
+          double smallest = 180.0;
           for (const int t : incident[static_cast<size_t>(i)])
           {
             Eigen::Vector3d corner[3];
@@ -336,12 +336,7 @@ TangentPlaneSmoothing(const PointMatrix<3> & vertices,
             }
             const Eigen::Vector3d moved = (corner[1] - corner[0]).cross(corner[2] - corner[0]);
             oriented = oriented && moved.dot(inputNormals[static_cast<size_t>(t)]) > MinimumNormalCosine * moved.norm();
-            for (int c = 0; c < 3; ++c)
-            {
-              const Eigen::Vector3d a = corner[(c + 1) % 3] - corner[c];
-              const Eigen::Vector3d b = corner[(c + 2) % 3] - corner[c];
-              smallest = std::min(smallest, std::atan2(a.cross(b).norm(), a.dot(b)));
-            }
+            smallest = std::min(smallest, SmallestAngle(corner));
           }
           return smallest;
         };

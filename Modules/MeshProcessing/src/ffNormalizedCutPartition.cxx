@@ -642,11 +642,12 @@ PartitionAndRefine(const PointMatrix<3> & before,
   const Eigen::VectorXi initial = result.Region;
 
   // The adjacent region pairs of the normalized cut, ascending.
+  const FaceDualGraph dual(triangles, before.rows());
   std::vector<std::pair<int, int>> pairs;
-  for (const auto & [i, j] : FaceAdjacency(triangles))
+  for (const FaceDualGraph::Edge & edge : dual.Edges())
   {
-    const int a = initial(i);
-    const int b = initial(j);
+    const int a = initial(edge.Face0);
+    const int b = initial(edge.Face1);
     if (a != b)
     {
       pairs.emplace_back(std::min(a, b), std::max(a, b));
@@ -656,7 +657,6 @@ PartitionAndRefine(const PointMatrix<3> & before,
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 
   const int initialRegions = result.Regions;
-  const FaceDualGraph dual(triangles, before.rows());
   Eigen::VectorXi regions = initial;
   std::vector<bool> applied;
   for (const auto & [a, b] : pairs)

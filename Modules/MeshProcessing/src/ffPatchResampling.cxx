@@ -1,10 +1,9 @@
 #include "ffPatchResampling.h"
 
+#include "ffDiskEmbedding.h"
 #include "ffInputError.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 
 #include <nanoflann.hpp>
 
@@ -167,80 +166,16 @@ DiskBoundaryLoop(const PointMatrix<3> & vertices, const TriangleMatrix & triangl
   return std::move(loops.front());
 }
 
-/** Every vertex not `fixed` becomes the mean-value-weighted mean of its neighbours (Floater 2003), the fixed ones
- * keep their rows of `uv`; throws InputError when the system is singular or a triangle comes out degenerate or
- * flipped. */
+/** SolveMeanValueInterior (Parameterization), then every triangle must come out with positive area: a triangle with
+ * all three vertices on one side of the square, or a ragged boundary, would be flat or flipped. */
 void
-SolveMeanValueInterior(const PointMatrix<3> & vertices,
-                       const TriangleMatrix & triangles,
-                       const std::vector<char> & fixed,
-                       PointMatrix<2> & uv,
-                       const std::string & context)
+EmbedInteriorAndCheck(const PointMatrix<3> & vertices,
+                      const TriangleMatrix & triangles,
+                      const std::vector<char> & fixed,
+                      PointMatrix<2> & uv,
+                      const std::string & context)
 {
-  const Eigen::Index n = vertices.rows();
-  // Mean-value weights (Floater 2003): w_ij = (tan(alpha/2) + tan(beta/2)) / |v_j - v_i|, alpha and beta the angles
-  // at v_i of the two triangles on edge ij.
-  std::vector<int> unknown(std::size_t(n), -1);
-  int unknowns = 0;
-  for (Eigen::Index v = 0; v < n; ++v)
-  {
-    if (!fixed[std::size_t(v)])
-    {
-      unknown[std::size_t(v)] = unknowns++;
-    }
-  }
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(std::size_t(triangles.rows()) * 9);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      const int i = triangles(t, c);
-      const int row = unknown[std::size_t(i)];
-      if (row < 0)
-      {
-        continue;
-      }
-      const int j = triangles(t, (c + 1) % 3);
-      const int k = triangles(t, (c + 2) % 3);
-      const Eigen::Vector3d eij = (vertices.row(j) - vertices.row(i)).transpose();
-      const Eigen::Vector3d eik = (vertices.row(k) - vertices.row(i)).transpose();
-      const double half = std::tan(0.5 * std::atan2(eij.cross(eik).norm(), eij.dot(eik)));
-      for (const auto & [neighbour, edgeLength] : { std::pair<int, double>{ j, eij.norm() }, { k, eik.norm() } })
-      {
-        const double w = half / edgeLength;
-        entries.emplace_back(row, row, w);
-        if (unknown[std::size_t(neighbour)] >= 0)
-        {
-          entries.emplace_back(row, unknown[std::size_t(neighbour)], -w);
-        }
-        else
-        {
-          rhs.row(row) += w * uv.row(neighbour);
-        }
-      }
-    }
-  }
-  if (unknowns > 0)
-  {
-    Eigen::SparseMatrix<double> system(unknowns, unknowns);
-    system.setFromTriplets(entries.begin(), entries.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
-    solver.compute(system);
-    if (solver.info() != Eigen::Success)
-    {
-      throw InputError(context + ": the embedding's linear system is singular");
-    }
-    const Eigen::MatrixXd solution = solver.solve(rhs);
-    for (Eigen::Index v = 0; v < n; ++v)
-    {
-      if (unknown[std::size_t(v)] >= 0)
-      {
-        uv.row(v) = solution.row(unknown[std::size_t(v)]);
-      }
-    }
-  }
+  SolveMeanValueInterior(vertices, triangles, fixed, uv, context);
   for (Eigen::Index t = 0; t < triangles.rows(); ++t)
   {
     const Eigen::Vector2d a = uv.row(triangles(t, 0)).transpose();
@@ -374,7 +309,7 @@ EmbedPatchOnUnitSquare(const PointMatrix<3> & vertices,
     }
   }
 
-  SolveMeanValueInterior(vertices, triangles, fixed, uv, context);
+  EmbedInteriorAndCheck(vertices, triangles, fixed, uv, context);
   return uv;
 }
 
@@ -402,7 +337,7 @@ EmbedPatchWithBoundary(const PointMatrix<3> & vertices,
     uv.row(v) = boundary.row(v);
     fixed[std::size_t(v)] = 1;
   }
-  SolveMeanValueInterior(vertices, triangles, fixed, uv, context);
+  EmbedInteriorAndCheck(vertices, triangles, fixed, uv, context);
   return uv;
 }
 

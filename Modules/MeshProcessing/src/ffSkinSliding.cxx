@@ -129,6 +129,43 @@ InteriorVertices(const TriangleMatrix & patch)
   return interior;
 }
 
+/** A patch with its own vertex numbering: local vertex k is mesh vertex Global[k], numbered in the order the patch's
+ * triangles first use them. */
+struct LocalPatch
+{
+  std::vector<int> Global;
+  TriangleMatrix Triangles;
+
+  explicit LocalPatch(const TriangleMatrix & patch) : Triangles(patch.rows(), 3)
+  {
+    std::map<int, int> local;
+    for (Eigen::Index f = 0; f < patch.rows(); ++f)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        const auto [it, inserted] = local.emplace(patch(f, c), int(Global.size()));
+        if (inserted)
+        {
+          Global.push_back(patch(f, c));
+        }
+        Triangles(f, c) = it->second;
+      }
+    }
+  }
+
+  /** The rows of `vertices` (mesh numbering) of the patch's vertices, in the local numbering. */
+  PointMatrix<3>
+  Gather(const PointMatrix<3> & vertices) const
+  {
+    PointMatrix<3> points(Eigen::Index(Global.size()), 3);
+    for (std::size_t k = 0; k < Global.size(); ++k)
+    {
+      points.row(Eigen::Index(k)) = vertices.row(Global[k]);
+    }
+    return points;
+  }
+};
+
 /** Step (3)'s resampling mesh (Sec. 6.4.3): the smoothed Md of one patch resampled at the places of the smoothed M0's
  * vertices. M0's patch goes onto the unit square (corners at the quarters of its boundary length) or, when no corners
  * fit, the unit circle; Md's patch is embedded inside that same boundary (EmbedPatchWithBoundary), so the two domains
@@ -144,29 +181,11 @@ ResampleOnCommonSquare(const TriangleMatrix & patch,
                        PointMatrix<3> & resampled,
                        int & circles)
 {
-  std::map<int, int> local;
-  std::vector<int> global;
-  TriangleMatrix triangles(patch.rows(), 3);
-  for (Eigen::Index f = 0; f < patch.rows(); ++f)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      const auto [it, inserted] = local.emplace(patch(f, c), int(global.size()));
-      if (inserted)
-      {
-        global.push_back(patch(f, c));
-      }
-      triangles(f, c) = it->second;
-    }
-  }
-  const Eigen::Index n = Eigen::Index(global.size());
-  PointMatrix<3> before(n, 3);
-  PointMatrix<3> after(n, 3);
-  for (Eigen::Index v = 0; v < n; ++v)
-  {
-    before.row(v) = smoothedBefore.row(global[std::size_t(v)]);
-    after.row(v) = smoothedAfter.row(global[std::size_t(v)]);
-  }
+  const LocalPatch local(patch);
+  const std::vector<int> & global = local.Global;
+  const TriangleMatrix & triangles = local.Triangles;
+  const PointMatrix<3> before = local.Gather(smoothedBefore);
+  const PointMatrix<3> after = local.Gather(smoothedAfter);
   try
   {
     const std::vector<std::vector<int>> loops = ValidateDiskLikeMesh(before, triangles, "SkinSlide patch");
@@ -242,33 +261,13 @@ ResampleOnCommonSquare(const TriangleMatrix & patch,
 void
 SmoothPatch(PointMatrix<3> & vertices, const TriangleMatrix & patch, const TangentPlaneSmoothingOptions & options)
 {
-  std::map<int, int> local;
-  for (Eigen::Index f = 0; f < patch.rows(); ++f)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      local.emplace(patch(f, c), int(local.size()));
-    }
-  }
-  PointMatrix<3> points(Eigen::Index(local.size()), 3);
-  for (const auto & [global, index] : local)
-  {
-    points.row(index) = vertices.row(global);
-  }
-  TriangleMatrix localTriangles(patch.rows(), 3);
-  for (Eigen::Index f = 0; f < patch.rows(); ++f)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      localTriangles(f, c) = local.at(patch(f, c));
-    }
-  }
+  const LocalPatch local(patch);
   TangentPlaneSmoothingOptions fixed = options;
   fixed.FixBoundary = true;
-  const SmoothingResult smoothed = TangentPlaneSmoothing(points, localTriangles, fixed);
-  for (const auto & [global, index] : local)
+  const SmoothingResult smoothed = TangentPlaneSmoothing(local.Gather(vertices), local.Triangles, fixed);
+  for (std::size_t k = 0; k < local.Global.size(); ++k)
   {
-    vertices.row(global) = smoothed.Vertices.row(index);
+    vertices.row(local.Global[k]) = smoothed.Vertices.row(Eigen::Index(k));
   }
 }
 
@@ -461,9 +460,13 @@ SkinSlide(const PointMatrix<3> & before,
   PointMatrix<3> smoothedBefore = before;
   PointMatrix<3> smoothedAfter = after;
   std::vector<bool> moved(std::size_t(before.rows()), false);
+  std::vector<TriangleMatrix> patches;
   for (const auto & [patch, faces] : patchFaces)
   {
-    const TriangleMatrix patchTriangles = SelectFaces(triangles, faces);
+    patches.push_back(SelectFaces(triangles, faces));
+  }
+  for (const TriangleMatrix & patchTriangles : patches)
+  {
     SmoothPatch(smoothedAfter, patchTriangles, options.Smoothing);
     SmoothPatch(smoothedBefore, patchTriangles, options.Smoothing);
     for (const Eigen::Index v : InteriorVertices(patchTriangles))
@@ -492,16 +495,16 @@ SkinSlide(const PointMatrix<3> & before,
   PointMatrix<3> resampledAfter = smoothedAfter;
   if (options.ResampleByEmbedding && method != SkinSlidingMethod::SmoothingOnly)
   {
-    for (const auto & [patch, faces] : patchFaces)
+    for (const TriangleMatrix & patchTriangles : patches)
     {
       const bool resampled = ResampleOnCommonSquare(
-        SelectFaces(triangles, faces), smoothedBefore, smoothedAfter, resampledAfter, report.CircleEmbeddedPatches);
+        patchTriangles, smoothedBefore, smoothedAfter, resampledAfter, report.CircleEmbeddedPatches);
       ++(resampled ? report.ResampledPatches : report.IdentityPatches);
     }
   }
   else
   {
-    report.IdentityPatches = int(patchFaces.size());
+    report.IdentityPatches = int(patches.size());
   }
   report.Seconds["resampling"] = SecondsSince(stage);
 

@@ -4,6 +4,9 @@
 
 #include <Eigen/SparseCore>
 
+#include <string>
+#include <vector>
+
 namespace foldfree
 {
 
@@ -38,6 +41,18 @@ EmbedDisk(const PointMatrix<3> & vertices,
           const TriangleMatrix & triangles,
           ConvexBoundary boundary,
           const std::string & context);
+
+/** The mean-value interior of a 2-D embedding (Floater 2003): every vertex that a triangle uses and that is not
+ * `fixed` (#V flags) becomes the mean-value-weighted mean of its neighbours, w_ij = (tan(alpha/2) + tan(beta/2)) /
+ * |v_j - v_i| from the 3-D `vertices` (a sparse LU solve); the other rows of `uv` (#V by 2) are kept. With the fixed
+ * vertices on a convex polygon the weights are positive and nothing flips (Tutte, Floater). Throws InputError
+ * beginning with `context` when the system is singular. */
+void
+SolveMeanValueInterior(const PointMatrix<3> & vertices,
+                       const TriangleMatrix & triangles,
+                       const std::vector<char> & fixed,
+                       PointMatrix<2> & uv,
+                       const std::string & context);
 
 /** Twice the signed area of every triangle of a 2-D mesh (positive: counter-clockwise). */
 Eigen::VectorXd

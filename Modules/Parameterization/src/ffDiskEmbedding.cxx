@@ -52,6 +52,87 @@ CotangentLaplacian(const PointMatrix<3> & vertices, const TriangleMatrix & trian
   return laplacian;
 }
 
+void
+SolveMeanValueInterior(const PointMatrix<3> & vertices,
+                       const TriangleMatrix & triangles,
+                       const std::vector<char> & fixed,
+                       PointMatrix<2> & uv,
+                       const std::string & context)
+{
+  const Eigen::Index n = vertices.rows();
+  // Mean-value weights (Floater 2003): w_ij = (tan(alpha/2) + tan(beta/2)) / |v_j - v_i|, alpha and beta the angles
+  // at v_i of the two triangles on edge ij; positive, so the embedding is a Tutte embedding.
+  std::vector<int> unknown(std::size_t(n), -1);
+  std::vector<char> used(std::size_t(n), 0);
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      used[std::size_t(triangles(t, c))] = 1;
+    }
+  }
+  int unknowns = 0;
+  for (Eigen::Index v = 0; v < n; ++v)
+  {
+    if (!fixed[std::size_t(v)] && used[std::size_t(v)])
+    {
+      unknown[std::size_t(v)] = unknowns++;
+    }
+  }
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const int i = triangles(t, c);
+      if (unknown[std::size_t(i)] < 0)
+      {
+        continue;
+      }
+      const int j = triangles(t, (c + 1) % 3);
+      const int k = triangles(t, (c + 2) % 3);
+      const Eigen::Vector3d eij = (vertices.row(j) - vertices.row(i)).transpose();
+      const Eigen::Vector3d eik = (vertices.row(k) - vertices.row(i)).transpose();
+      const double angle = std::atan2(eij.cross(eik).norm(), eij.dot(eik));
+      const double half = std::tan(0.5 * angle);
+      for (const auto & [neighbour, length] : { std::pair<int, double>{ j, eij.norm() }, { k, eik.norm() } })
+      {
+        const double w = half / length;
+        entries.emplace_back(unknown[std::size_t(i)], unknown[std::size_t(i)], w);
+        if (unknown[std::size_t(neighbour)] >= 0)
+        {
+          entries.emplace_back(unknown[std::size_t(i)], unknown[std::size_t(neighbour)], -w);
+        }
+        else
+        {
+          rhs.row(unknown[std::size_t(i)]) += w * uv.row(neighbour);
+        }
+      }
+    }
+  }
+  if (unknowns > 0)
+  {
+    Eigen::SparseMatrix<double> system(unknowns, unknowns);
+    system.setFromTriplets(entries.begin(), entries.end());
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+    solver.compute(system);
+    if (solver.info() != Eigen::Success)
+    {
+      throw InputError(context + ": the embedding's linear system is singular (is every vertex connected to the "
+                                 "outer boundary?)");
+    }
+    const Eigen::MatrixXd solution = solver.solve(rhs);
+    for (Eigen::Index v = 0; v < n; ++v)
+    {
+      if (unknown[std::size_t(v)] >= 0)
+      {
+        uv.row(v) = solution.row(unknown[std::size_t(v)]);
+      }
+    }
+  }
+}
+
 DiskEmbedding
 EmbedDisk(const PointMatrix<3> & vertices,
           const TriangleMatrix & triangles,
@@ -124,77 +205,7 @@ EmbedDisk(const PointMatrix<3> & vertices,
     }
   }
 
-  // Mean-value weights (Floater 2003): w_ij = (tan(alpha/2) + tan(beta/2)) / |v_j - v_i|, alpha and beta the angles
-  // at v_i of the two triangles on edge ij; positive, so the embedding is a Tutte embedding.
-  std::vector<int> unknown(std::size_t(n), -1);
-  std::vector<char> used(std::size_t(n), 0);
-  for (Eigen::Index t = 0; t < embedding.Triangles.rows(); ++t)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      used[std::size_t(embedding.Triangles(t, c))] = 1;
-    }
-  }
-  int unknowns = 0;
-  for (Eigen::Index v = 0; v < n; ++v)
-  {
-    if (!fixed[std::size_t(v)] && used[std::size_t(v)])
-    {
-      unknown[std::size_t(v)] = unknowns++;
-    }
-  }
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
-  for (Eigen::Index t = 0; t < embedding.Triangles.rows(); ++t)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      const int i = embedding.Triangles(t, c);
-      if (unknown[std::size_t(i)] < 0)
-      {
-        continue;
-      }
-      const int j = embedding.Triangles(t, (c + 1) % 3);
-      const int k = embedding.Triangles(t, (c + 2) % 3);
-      const Eigen::Vector3d eij = (embedding.Vertices.row(j) - embedding.Vertices.row(i)).transpose();
-      const Eigen::Vector3d eik = (embedding.Vertices.row(k) - embedding.Vertices.row(i)).transpose();
-      const double angle = std::atan2(eij.cross(eik).norm(), eij.dot(eik));
-      const double half = std::tan(0.5 * angle);
-      for (const auto & [neighbour, length] : { std::pair<int, double>{ j, eij.norm() }, { k, eik.norm() } })
-      {
-        const double w = half / length;
-        entries.emplace_back(unknown[std::size_t(i)], unknown[std::size_t(i)], w);
-        if (unknown[std::size_t(neighbour)] >= 0)
-        {
-          entries.emplace_back(unknown[std::size_t(i)], unknown[std::size_t(neighbour)], -w);
-        }
-        else
-        {
-          rhs.row(unknown[std::size_t(i)]) += w * embedding.UV.row(neighbour);
-        }
-      }
-    }
-  }
-  if (unknowns > 0)
-  {
-    Eigen::SparseMatrix<double> system(unknowns, unknowns);
-    system.setFromTriplets(entries.begin(), entries.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
-    solver.compute(system);
-    if (solver.info() != Eigen::Success)
-    {
-      throw InputError(context + ": the embedding's linear system is singular (is every vertex connected to the "
-                                 "outer boundary?)");
-    }
-    const Eigen::MatrixXd solution = solver.solve(rhs);
-    for (Eigen::Index v = 0; v < n; ++v)
-    {
-      if (unknown[std::size_t(v)] >= 0)
-      {
-        embedding.UV.row(v) = solution.row(unknown[std::size_t(v)]);
-      }
-    }
-  }
+  SolveMeanValueInterior(embedding.Vertices, embedding.Triangles, fixed, embedding.UV, context);
   // The outer loop runs with the triangles; if they run clockwise in 3-D as seen from the chosen side, mirror u.
   if (DoubleSignedAreas(embedding.UV, embedding.Triangles).sum() < 0.0)
   {
