@@ -26,10 +26,14 @@ if [[ -z "${DISPLAY:-}" ]] && command -v xvfb-run >/dev/null; then
   launcher=(xvfb-run -a -s "-screen 0 1280x1024x24 -nolisten tcp")
 fi
 # --force: this folder belongs to the script; re-running replaces its own earlier results.
+# --kernel gaussian:30: on this swap the written 1 mm field passes the strict finite-difference test with it (0 of
+# 7.1 M voxels); the default biharmonic kernel has a cone point at every landmark, where 79 voxels fail it even with
+# every voxel checked (Documentation/Registration.md), and warp then exits non-zero.
 "${launcher[@]}" "${foldfree}" warp \
   --moving "${colin27}" \
   --fixed-landmarks "${checkout}/Data/Landmarks/colin27-fixed.fcsv" \
   --moving-landmarks "${checkout}/Data/Landmarks/colin27-moving.fcsv" \
+  --kernel gaussian:30 \
   --output "${output}/colin27-warped.nii.gz" \
   --displacement-field "${output}/displacement-field.nii.gz" \
   --jacobian "${output}/jacobian-determinant.nii.gz" \

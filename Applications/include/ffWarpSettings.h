@@ -31,7 +31,9 @@ struct WarpSettings
   double SafetyFactor{ 0.9 };
   unsigned int MaximumIterations{ 200 };
   bool NoReroute{ false };
-  std::string DigitalDiffeomorphism{ "report" };
+  std::string DigitalDiffeomorphism{ "repair" };
+  double MaximumDistortion{ std::numeric_limits<double>::infinity() };
+  bool NoCertificate{ false };
   double DefaultValue{ 0.0 };
   unsigned int Threads{ 0 };
   bool Force{ false };

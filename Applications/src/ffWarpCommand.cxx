@@ -68,21 +68,43 @@ ToITKPoints(const Eigen::MatrixXd & points, const std::string & what)
   return result;
 }
 
+// The written field's fold counts, by the measures a user applies to it, and what the solve did about them.
 template <typename TFilter>
 std::string
-DigitalDiffeomorphismSummary(const std::string & mode, const TFilter & filter)
+WrittenFieldSummary(const std::string & mode, const TFilter & filter)
 {
-  if (mode == "off")
-  {
-    return "strict finite-difference test: not run (--digital-diffeomorphism off)\n";
-  }
   std::ostringstream text;
-  text << "strict finite-difference test (Liu et al. 2024): " << filter.GetDigitallyFoldedVoxels() << " voxels fail it";
-  if (mode == "enforce")
+  text << "written field: " << filter.GetCentralDifferenceFoldedVoxels()
+       << " voxels with central-difference det J <= 0 (det J "
+       << filter.GetMinimumCentralDifferenceJacobianDeterminant() << " to "
+       << filter.GetMaximumCentralDifferenceJacobianDeterminant() << "), " << filter.GetDigitallyFoldedVoxels()
+       << " failing the strict finite-difference test (Liu et al. 2024)";
+  if (filter.GetRepaired())
+  {
+    text << "; solved again with every voxel checked, since the first solve's grid failed a test";
+  }
+  if (mode == "enforce" || filter.GetRepaired())
   {
     const auto & statistics = filter.GetDigitalDiffeomorphismStatistics();
-    text << " (enforced: " << statistics.Halvings << " step halvings, " << statistics.UnconstrainedSteps
-         << " steps it could not constrain)";
+    text << " (" << statistics.Halvings << " step halvings, " << statistics.UnconstrainedSteps
+         << " steps the check could not constrain)";
+  }
+  return text.str() + "\n";
+}
+
+template <typename TFilter>
+std::string
+CertificateSummaryLine(const TFilter & filter)
+{
+  const auto & certificate = filter.GetCertificate();
+  std::ostringstream text;
+  text << "certified: det J > 0 at every point of the output box (" << certificate.Cells
+       << " cells); singular values of J in [" << certificate.SingularValueLower << ", "
+       << certificate.SingularValueUpper << "] (bound K = " << certificate.MaximumDistortion << ")";
+  if (certificate.ConeCells > 0)
+  {
+    text << ", except " << certificate.ConeCells << " cells at the biharmonic kernel's cone points, where J is ["
+         << certificate.ConeSingularValueLower << ", " << certificate.ConeSingularValueUpper << "]";
   }
   return text.str() + "\n";
 }
@@ -149,7 +171,7 @@ RunWarp(const WarpSettings & settings,
   }
   filter->SetOptions(options);
   filter->SetEnforceDigitalDiffeomorphism(settings.DigitalDiffeomorphism == "enforce");
-  filter->SetCountDigitallyFoldedVoxels(settings.DigitalDiffeomorphism != "off");
+  filter->SetRepairDigitalFolds(settings.DigitalDiffeomorphism == "repair");
   try
   {
     filter->Update();
@@ -227,6 +249,8 @@ RunWarp(const WarpSettings & settings,
   nlohmann::json metadata = { { "kernel", options.Kernel.Describe() }, { "fixed_landmarks", fixedSource },
                               { "moving_landmarks", movingSource },    { "landmark_pairs", fixed.size() },
                               { "moving_image", settings.Moving },     { "residual_mm", largestResidual } };
+  metadata["certifiedDomain"] =
+    nlohmann::json::parse(CertificateSummaryJSON(transform->GetCompositeMap().GetCertificate()));
   if (!settings.Transform.empty())
   {
     WriteCompositeMap<VDimension>(
@@ -257,15 +281,19 @@ RunWarp(const WarpSettings & settings,
   report["max_landmark_residual_mm"] = largestResidual;
   report["min_det_j"] = filter->GetMinimumJacobianDeterminant();
   report["max_det_j"] = filter->GetMaximumJacobianDeterminant();
-  report["folded_voxels"] = filter->GetFoldedVoxels();
+  report["folded_voxels"] = filter->GetCentralDifferenceFoldedVoxels();
+  report["analytic_folded_voxels"] = filter->GetFoldedVoxels();
+  report["written_field"] = { { "central_difference_folded_voxels", filter->GetCentralDifferenceFoldedVoxels() },
+                              { "min_det_j", filter->GetMinimumCentralDifferenceJacobianDeterminant() },
+                              { "max_det_j", filter->GetMaximumCentralDifferenceJacobianDeterminant() },
+                              { "strict_test_failures", filter->GetDigitallyFoldedVoxels() } };
   const auto & digital = filter->GetDigitalDiffeomorphismStatistics();
   report["digital_diffeomorphism"] = { { "mode", settings.DigitalDiffeomorphism },
+                                       { "repaired", filter->GetRepaired() },
+                                       { "folded_voxels", filter->GetDigitallyFoldedVoxels() },
                                        { "halvings", digital.Halvings },
                                        { "unconstrained_steps", digital.UnconstrainedSteps } };
-  if (settings.DigitalDiffeomorphism != "off")
-  {
-    report["digital_diffeomorphism"]["folded_voxels"] = filter->GetDigitallyFoldedVoxels();
-  }
+  report["certificate"] = nlohmann::json::parse(CertificateSummaryJSON(filter->GetCertificate()));
   if (!settings.InverseDisplacementField.empty())
   {
     report["inverse_failures"] = inverseFailures;
@@ -313,11 +341,11 @@ RunWarp(const WarpSettings & settings,
       << (filter->GetConverged() ? "converged" : "NOT converged") << " after " << filter->GetIterations().size()
       << " iterations (" << filter->GetStopReason() << "); max landmark residual " << std::setprecision(3)
       << largestResidual << " mm (tolerance " << tolerance << " mm)\n"
-      << "det J: min " << filter->GetMinimumJacobianDeterminant() << ", max " << filter->GetMaximumJacobianDeterminant()
-      << ", folded voxels " << filter->GetFoldedVoxels() << "\n"
-      << DigitalDiffeomorphismSummary(settings.DigitalDiffeomorphism, *filter) << "time: solve " << std::setprecision(3)
-      << filter->GetSolveSeconds() << " s, resample " << filter->GetResampleSeconds() << " s, total "
-      << SecondsSince(start) << " s\n";
+      << "det J (analytic, at the voxel centres): min " << filter->GetMinimumJacobianDeterminant() << ", max "
+      << filter->GetMaximumJacobianDeterminant() << ", folded voxels " << filter->GetFoldedVoxels() << "\n"
+      << CertificateSummaryLine(*filter) << WrittenFieldSummary(settings.DigitalDiffeomorphism, *filter)
+      << "time: solve " << std::setprecision(3) << filter->GetSolveSeconds() << " s, resample "
+      << filter->GetResampleSeconds() << " s, total " << SecondsSince(start) << " s\n";
   std::vector<std::pair<std::string, std::string>> written{ { "warped image", settings.Output },
                                                             { "displacement field", settings.DisplacementField },
                                                             { "inverse field", settings.InverseDisplacementField },
@@ -329,6 +357,14 @@ RunWarp(const WarpSettings & settings,
     written.emplace_back("picture", snapshot);
   }
   PrintWrittenFiles(out, written);
+  const auto foldedInField = filter->GetCentralDifferenceFoldedVoxels() + filter->GetDigitallyFoldedVoxels();
+  if (foldedInField > 0)
+  {
+    err << "foldfree warp: the written displacement field folds: " << filter->GetCentralDifferenceFoldedVoxels()
+        << " voxels with central-difference det J <= 0 and " << filter->GetDigitallyFoldedVoxels()
+        << " failing the strict finite-difference test; see the report\n";
+    return ExitFailure;
+  }
   if (!filter->GetConverged())
   {
     err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
@@ -442,11 +478,25 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   app
     .add_option("--digital-diffeomorphism",
                 settings.DigitalDiffeomorphism,
-                "The strict finite-difference fold test of the piecewise-linear map through the voxels (Liu et al. "
-                "2024; det J > 0 at every voxel centre holds in every mode): report (count the voxels that fail "
-                "it), enforce (also shorten steps so that none starts failing; slower), or off")
+                "The written field is always measured by central differences and by the strict finite-difference "
+                "test of Liu et al. 2024 (det J > 0 of the smooth map is certified everywhere in every mode), and a "
+                "field that fails either makes the run exit non-zero. repair: when the first solve's grid fails, "
+                "solve again checking every voxel in every step; enforce: check every voxel from the start (a pass "
+                "over the voxels per step); report: measure only (off is the same)")
     ->capture_default_str()
-    ->check(CLI::IsMember({ "off", "report", "enforce" }));
+    ->check(CLI::IsMember({ "repair", "enforce", "report", "off" }));
+  app
+    .add_option("--max-distortion",
+                settings.MaximumDistortion,
+                "K: every singular value of the map's Jacobian stays in [1/K, K] over the output box, as certified "
+                "(steps are shortened to keep it; a run that needs more stops and says so). Default: no bound (the "
+                "certified range is reported either way)")
+    ->capture_default_str()
+    ->check(CLI::Range(1.000001, 1e12));
+  app.add_flag("--no-certificate",
+               settings.NoCertificate,
+               "Solve as before wave 2, for comparison: the step length (Eq. 4.15) checked at every voxel centre "
+               "only, which does not certify the map between them (slower, and resolution-dependent)");
   app.add_option("--default-value", settings.DefaultValue, "Value of output voxels that map outside the moving image")
     ->capture_default_str();
   app.add_option("--threads", settings.Threads, "Number of threads (default: all cores)")->check(CLI::Range(1u, 1024u));
@@ -521,6 +571,7 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
       options.MaximumIterations = settings.MaximumIterations;
       options.RerouteCrossingPaths = !settings.NoReroute;
       options.Tolerance = 0.0; // the filter's default: 1e-3 of the smallest output spacing
+      options.Certificate.MaximumDistortion = settings.MaximumDistortion;
 
       std::unique_ptr<tbb::global_control> threads;
       if (settings.Threads > 0)
@@ -539,6 +590,8 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
         return RunSparseWarp(settings, landmarks, options, out, err);
       }
 #endif
+      // The dense warp certifies the whole output box (the .vdb path above still checks its candidate voxels).
+      options.Certificate.Enabled = !settings.NoCertificate;
       const ImageInformation moving = ReadImageInformation(settings.Moving, "--moving");
       if (moving.Dimension != 3)
       {

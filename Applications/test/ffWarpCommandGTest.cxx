@@ -101,25 +101,28 @@ TEST(WarpCommand, WritesEveryOutputWithITKConventions)
   const std::string moving = WriteVolume(directory);
   WriteSwapLandmarks(directory);
   const auto path = [&directory](const char * name) { return (directory / name).string(); };
-  const CommandRun run = RunWarp({ "--moving",
-                                   moving,
-                                   "--fixed-landmarks",
-                                   path("fixed.fcsv"),
-                                   "--moving-landmarks",
-                                   path("moving.fcsv"),
-                                   "--output",
-                                   path("warped.nii.gz"),
-                                   "--displacement-field",
-                                   path("field.nii.gz"),
-                                   "--inverse-displacement-field",
-                                   path("inverse.mha"),
-                                   "--jacobian",
-                                   path("jacobian.nrrd"),
-                                   "--transform",
-                                   path("transform.json"),
-                                   "--report",
-                                   path("report.json"),
-                                   "--quiet" });
+  const CommandRun run =
+    RunWarp({ "--moving",
+              moving,
+              "--fixed-landmarks",
+              path("fixed.fcsv"),
+              "--moving-landmarks",
+              path("moving.fcsv"),
+              "--output",
+              path("warped.nii.gz"),
+              "--displacement-field",
+              path("field.nii.gz"),
+              "--inverse-displacement-field",
+              path("inverse.mha"),
+              "--jacobian",
+              path("jacobian.nrrd"),
+              "--transform",
+              path("transform.json"),
+              "--report",
+              path("report.json"),
+              "--kernel",
+              "gaussian:20", // wide against the 12 mm pair: the written field passes the strict test
+              "--quiet" });
   ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
   EXPECT_NE(run.Out.find("wrote:"), std::string::npos) << run.Out;
   EXPECT_NE(run.Out.find(path("field.nii.gz")), std::string::npos) << run.Out;
@@ -141,8 +144,13 @@ TEST(WarpCommand, WritesEveryOutputWithITKConventions)
   EXPECT_EQ(report.at("landmark_residuals").size(), 6u);
   EXPECT_EQ(report.at("landmark_residuals")[0].at("label").get<std::string>(), "L0");
   EXPECT_EQ(report.at("inverse_failures").get<int>(), 0);
-  EXPECT_EQ(report.at("digital_diffeomorphism").at("mode").get<std::string>(), "report");
-  EXPECT_GE(report.at("digital_diffeomorphism").at("folded_voxels").get<int>(), 0);
+  EXPECT_EQ(report.at("digital_diffeomorphism").at("mode").get<std::string>(), "repair");
+  // The counts are the written field's, measured; this swap with the Gaussian passes both tests.
+  EXPECT_EQ(report.at("written_field").at("central_difference_folded_voxels").get<int>(), 0);
+  EXPECT_EQ(report.at("written_field").at("strict_test_failures").get<int>(), 0);
+  EXPECT_TRUE(report.at("certificate").at("enabled").get<bool>());
+  EXPECT_GT(report.at("certificate").at("cells").get<int>(), 0);
+  EXPECT_GT(report.at("certificate").at("singularValueLower").get<double>(), 0.0);
 
   // The field is ITK's convention (fixed -> moving, LPS mm): re-applied through DisplacementFieldTransform, each
   // fixed landmark on a voxel centre goes to its moving landmark. Fixed landmark 1 is RAS (-6, 0, 0) = LPS
@@ -223,6 +231,8 @@ TEST(WarpCommand, HelpDocumentsEveryOption)
                                "--max-iterations",
                                "--no-reroute",
                                "--digital-diffeomorphism",
+                               "--max-distortion",
+                               "--no-certificate",
                                "--default-value",
                                "--threads",
                                "--force",
@@ -232,6 +242,35 @@ TEST(WarpCommand, HelpDocumentsEveryOption)
   {
     EXPECT_NE(run.Out.find(option), std::string::npos) << option;
   }
+}
+
+// A written field that fails a finite-difference test is reported with its count and makes the run exit non-zero: the
+// default biharmonic kernel on this swap leaves voxels at its cone points that fail the strict test.
+TEST(WarpCommand, ExitsNonZeroWhenTheWrittenFieldFailsTheStrictTest)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("WarpCommand.StrictFailure");
+  const std::string moving = WriteVolume(directory);
+  WriteSwapLandmarks(directory);
+  const auto path = [&directory](const char * name) { return (directory / name).string(); };
+  const CommandRun run = RunWarp({ "--moving",
+                                   moving,
+                                   "--fixed-landmarks",
+                                   path("fixed.fcsv"),
+                                   "--moving-landmarks",
+                                   path("moving.fcsv"),
+                                   "--output",
+                                   path("warped.nii.gz"),
+                                   "--report",
+                                   path("report.json"),
+                                   "--quiet" });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out << run.Err;
+  EXPECT_NE(run.Err.find("failing the strict finite-difference test"), std::string::npos) << run.Err;
+  const nlohmann::json report = nlohmann::json::parse(foldfree::testing::ReadText(path("report.json")));
+  const int failures = report.at("written_field").at("strict_test_failures").get<int>();
+  EXPECT_GT(failures, 0);
+  EXPECT_NE(run.Err.find(std::to_string(failures) + " failing"), std::string::npos) << run.Err;
+  EXPECT_TRUE(report.at("digital_diffeomorphism").at("repaired").get<bool>());
+  EXPECT_EQ(report.at("written_field").at("central_difference_folded_voxels").get<int>(), 0);
 }
 
 // DESIGN.md "Behaviour on bad input": a clear message naming the file or field, a non-zero exit, no output file.
@@ -334,6 +373,8 @@ TEST(WarpCommand, TwoDimensionalSliceWithBSplineInterpolation)
                                    path("jacobian.mha"),
                                    "--interpolation",
                                    "bspline",
+                                   "--kernel",
+                                   "tps", // smooth: the biharmonic cone points fail the strict test on this swap
                                    "--report",
                                    path("report.json"),
                                    "--quiet" });

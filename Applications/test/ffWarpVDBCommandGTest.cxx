@@ -138,7 +138,8 @@ TEST_F(WarpVDB, DenseOutputAsVDBHoldsTheNonBackgroundVoxelsInPlace)
 
 TEST_F(WarpVDB, SparseWarpOfTheGridEqualsTheDenseWarpOfTheImage)
 {
-  const CommandRun dense = RunWarp({ "-m", m_Ball, "-l", m_Landmarks, "-o", Path("dense.nii.gz"), "-q" });
+  const CommandRun dense =
+    RunWarp({ "-m", m_Ball, "-l", m_Landmarks, "-o", Path("dense.nii.gz"), "--no-certificate", "-q" });
   ASSERT_EQ(dense.Code, 0) << dense.Err;
   const CommandRun sparse = RunWarp({ "-m",
                                       m_BallVDB,
@@ -205,7 +206,8 @@ TEST_F(WarpVDB, ImageOutputOfAGridIsItsActiveBoxInPlace)
 {
   const CommandRun run = RunWarp({ "-m", m_BallVDB, "-l", m_Landmarks, "-o", Path("sparse.nii.gz"), "-q" });
   ASSERT_EQ(run.Code, 0) << run.Err;
-  const CommandRun dense = RunWarp({ "-m", m_Ball, "-l", m_Landmarks, "-o", Path("dense.nii.gz"), "-q" });
+  const CommandRun dense =
+    RunWarp({ "-m", m_Ball, "-l", m_Landmarks, "-o", Path("dense.nii.gz"), "--no-certificate", "-q" });
   ASSERT_EQ(dense.Code, 0) << dense.Err;
   const auto box = ReadFloat(Path("sparse.nii.gz"));
   const auto full = ReadFloat(Path("dense.nii.gz"));

@@ -66,6 +66,8 @@ using foldfree::benchmark::PeakRSSMegabytes;
 constexpr const char * MethodITK = "itk";
 constexpr const char * MethodFoldFree = "foldfree";
 constexpr const char * MethodFoldFreeDD = "foldfree-dd";
+// Before wave 2, for the same-run comparison: Eq. 4.15 at every voxel centre, no cell certificate, no repair.
+constexpr const char * MethodFoldFreePoints = "foldfree-points";
 
 double
 Seconds(Clock::time_point from, Clock::time_point to)
@@ -388,18 +390,20 @@ struct PhaseClock
 /** This project's filter, whole Update() timed (solve with its det J guarantee, the optional digital check,
  * resampling of the image, the field and the Jacobian). */
 Result
-RunFoldFree(const ImageType * image, const Case & c, bool enforceDigitalDiffeomorphism)
+RunFoldFree(const ImageType * image, const Case & c, bool enforceDigitalDiffeomorphism, bool certified = true)
 {
   Result result;
-  result.Method = enforceDigitalDiffeomorphism ? MethodFoldFreeDD : MethodFoldFree;
+  result.Method = enforceDigitalDiffeomorphism ? MethodFoldFreeDD : (certified ? MethodFoldFree : MethodFoldFreePoints);
   result.IsFoldFree = true;
   auto filter = FilterType::New();
   filter->SetMovingImage(image);
   filter->SetFixedLandmarks(c.Fixed);
   filter->SetMovingLandmarks(c.Moving);
   filter->SetEnforceDigitalDiffeomorphism(enforceDigitalDiffeomorphism);
+  filter->SetRepairDigitalFolds(certified);
   PhaseClock phases;
   FilterType::OptionsType options = filter->GetOptions();
+  options.Certificate.Enabled = certified;
   options.StepLimiter = [&phases](double proposed, const foldfree::PointMatrixRef &, const foldfree::PointMatrixRef &)
   {
     phases.LimiterCalls.push_back(Clock::now());
@@ -667,13 +671,14 @@ public:
 struct Settings
 {
   std::vector<std::string> Cases{ "smooth12", "random60", "swap" };
-  std::vector<std::string> Methods{ MethodITK, MethodFoldFree, MethodFoldFreeDD };
+  std::vector<std::string> Methods{ MethodITK, MethodFoldFree, MethodFoldFreePoints, MethodFoldFreeDD };
   int Threads{ 2 };
   std::string JSONPath;
 };
 
 const char * const Usage =
-  "usage: ffColin27WarpBenchmark [--case smooth12|random60|swap|all] [--method itk|foldfree|foldfree-dd|all]\n"
+  "usage: ffColin27WarpBenchmark [--case smooth12|random60|swap|all] [--method "
+  "itk|foldfree|foldfree-points|foldfree-dd|all]\n"
   "                              [--threads N] [--json FILE] [--smoke]\n"
   "  --case, --method  comma-separated lists; default all (every case and method in this one process)\n"
   "  --threads N       ITK and TBB threads (default 2)\n"
@@ -838,7 +843,7 @@ Run(const Settings & settings)
       }
       else
       {
-        results.push_back(RunFoldFree(image, c, method == MethodFoldFreeDD));
+        results.push_back(RunFoldFree(image, c, method == MethodFoldFreeDD, method != MethodFoldFreePoints));
       }
       const auto found = Failures(c, results.back());
       failures.insert(failures.end(), found.begin(), found.end());

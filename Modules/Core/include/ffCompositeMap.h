@@ -1,5 +1,6 @@
 #pragma once
 
+#include "ffCertificateSummary.h"
 #include "ffRBFInterpolant.h"
 
 #include <Eigen/Core>
@@ -90,9 +91,16 @@ public:
                          double tolerance = 1e-10,
                          Eigen::Index * failures = nullptr) const;
 
+  /** Points per call of the block form below (the RBF evaluation vectorises over them). */
+  static constexpr int BlockWidth = RBFInterpolant<VDimension>::BlockWidth;
+
+  /** Images of `count` <= BlockWidth points and, if `jacobians` is not null, the Jacobians there (chain rule):
+   * the form a resampler calls once per run of voxels, without a matrix of all points. */
+  void
+  TransformBlock(const VectorType * points, int count, VectorType * images, MatrixType * jacobians) const;
+
 private:
-  // Maps `count` <= BlockWidth points (rows first..first+count of `points`) through every step, a block at a
-  // time so the RBF evaluation vectorises; writes images and, if `jacobians` is not null, Jacobians.
+  // TransformBlock of rows first..first+count of `points`.
   void
   TransformBlock(const PointMatrixType & points,
                  Eigen::Index first,
@@ -101,6 +109,20 @@ private:
                  MatrixType * jacobians) const;
 
   std::vector<Step> m_Steps{};
+  CertificateSummary m_Certificate{};
+
+public:
+  /** What the solve that built the map certified (Enabled false: nothing beyond its samples). */
+  void
+  SetCertificate(const CertificateSummary & certificate)
+  {
+    m_Certificate = certificate;
+  }
+  const CertificateSummary &
+  GetCertificate() const
+  {
+    return m_Certificate;
+  }
 };
 
 extern template class CompositeMap<2>;

@@ -48,14 +48,29 @@ CompositeMap<VDimension>::TransformBlock(const PointMatrixType & points,
                                          VectorType * images,
                                          MatrixType * jacobians) const
 {
-  constexpr int W = RBFInterpolant<VDimension>::BlockWidth;
+  VectorType block[BlockWidth];
+  for (int s = 0; s < count; ++s)
+  {
+    block[s] = points.row(first + s).transpose();
+  }
+  TransformBlock(block, count, images, jacobians);
+}
+
+template <unsigned int VDimension>
+void
+CompositeMap<VDimension>::TransformBlock(const VectorType * points,
+                                         int count,
+                                         VectorType * images,
+                                         MatrixType * jacobians) const
+{
+  constexpr int W = BlockWidth;
   double x[VDimension][W];
   VectorType u[W];
   MatrixType gradient[W];
   VectorType cusp[W];
   for (int s = 0; s < count; ++s)
   {
-    images[s] = points.row(first + s).transpose();
+    images[s] = points[s];
     if (jacobians)
     {
       jacobians[s].setIdentity();

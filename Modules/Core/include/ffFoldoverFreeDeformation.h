@@ -1,5 +1,6 @@
 #pragma once
 
+#include "ffCellCertificate.h"
 #include "ffCompositeMap.h"
 #include "ffPointMatrix.h"
 #include "ffRadialKernel.h"
@@ -28,6 +29,11 @@ struct IterationRecord
   double MinimumStepDeterminant{ 1.0 };
   /** Number of constraint pairs heading to waypoints in this step. */
   unsigned int ReroutedPairs{ 0 };
+  /** What set this step's length: "full step", "det J" (the continuum certificate), "stencils", "distortion",
+   * "samples" (Eq. 4.15 at points outside the certified box) or "step limiter". */
+  std::string LimitedBy;
+  /** Cells of the certificate after this step's refinement (0 when the certificate is off). */
+  std::size_t CertifiedCells{ 0 };
   double Seconds{ 0.0 };
 };
 
@@ -48,6 +54,8 @@ struct FoldoverFreeDeformationOptions
    * doubled CrossingFraction, and stops (not converged) if that reroutes nothing new. */
   double StallStepLength{ 1e-3 };
   unsigned int StallIterations{ 5 };
+  /** The certificate over the whole domain (cells, not points); see CellCertificateOptions::Enabled. */
+  CellCertificateOptions Certificate{};
   /** Optional: may shorten a proposed step (e.g. until no mesh element inverts); gets the proposed delta, the
    * current sample positions and their displacements, returns the delta to take (0 < result <= proposed). */
   std::function<double(double, const PointMatrixRef &, const PointMatrixRef &)> StepLimiter{};
@@ -81,6 +89,8 @@ struct DeformationResult
   /** Distinct constraint pairs that were rerouted through waypoints at some point. */
   unsigned int ReroutedPairs{ 0 };
   std::string StopReason;
+  /** What the cell certificate certified (Enabled false when it was off). */
+  CertificateSummary Certificate;
 
   /** min over the samples of det J (exp of the accumulated log), 1 without samples. */
   double
@@ -92,9 +102,11 @@ struct DeformationResult
  * rigorous step length evaluated at every sample and constraint point, and rerouting of crossing paths.
  *
  * Each iteration fits the RBF to the full remaining displacement of the constraint points (Eq. 4.5), takes
- * the step length delta = min(1, s min_x delta(x)) (Eq. 4.15), and moves samples by delta Delta u(x) and
- * constraint points by delta Delta c. det(I + delta G) > 0 at every sample in every step, hence det J > 0 of
- * the composite map at every sample.
+ * the step length delta = min(1, s delta*) and moves samples by delta Delta u(x) and constraint points by
+ * delta Delta c. With the cell certificate (the default) delta* is certified over the whole domain box, not at
+ * points: det J > 0 of the composite map everywhere in it, difference stencils up to Certificate.StencilSpacing
+ * keep their orientation, and the singular values of J stay in [1/K, K] (CellCertificate). Without it, delta* is
+ * Eq. 4.15 at every sample and constraint point, which certifies those points only.
  * \ingroup FoldFreeCore
  */
 template <unsigned int VDimension>

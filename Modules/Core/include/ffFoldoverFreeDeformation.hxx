@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -21,6 +22,42 @@ namespace foldfree
 {
 namespace detail
 {
+// The certified box: the options' own, or the bounding box of the samples and constraint points with a margin.
+template <unsigned int VDimension>
+std::pair<VectorType<VDimension>, VectorType<VDimension>>
+CertifiedBox(const CellCertificateOptions & options,
+             const PointMatrix<VDimension> & samples,
+             const PointMatrix<VDimension> & source)
+{
+  if (options.DomainLower.size() == Eigen::Index(VDimension) && options.DomainUpper.size() == Eigen::Index(VDimension))
+  {
+    return { options.DomainLower, options.DomainUpper };
+  }
+  VectorType<VDimension> lower = source.colwise().minCoeff().transpose();
+  VectorType<VDimension> upper = source.colwise().maxCoeff().transpose();
+  if (samples.rows() > 0)
+  {
+    lower = lower.cwiseMin(samples.colwise().minCoeff().transpose());
+    upper = upper.cwiseMax(samples.colwise().maxCoeff().transpose());
+  }
+  const double margin = options.DomainMargin * (upper - lower).maxCoeff();
+  return { lower.array() - margin, upper.array() + margin };
+}
+
+template <unsigned int VDimension>
+bool
+AllInside(const CellCertificate<VDimension> & certificate, const PointMatrix<VDimension> & points)
+{
+  for (Eigen::Index k = 0; k < points.rows(); ++k)
+  {
+    if (!certificate.Contains(points.row(k).transpose()))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 template <unsigned int VDimension>
 double
 MaximumDistance(const PointMatrix<VDimension> & a, const PointMatrix<VDimension> & b)
@@ -74,6 +111,18 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
     plan = PlanWaypoints<VDimension>(constraints, target, crossingFraction);
   }
   std::set<std::pair<Eigen::Index, Eigen::Index>> everRerouted(plan.Pairs.begin(), plan.Pairs.end());
+
+  // The certified domain: the given box, or the samples' and constraint points' bounding box with a margin. Points
+  // inside it need no bound of their own: the cells cover every point of the box.
+  std::optional<CellCertificate<VDimension>> certificate;
+  bool pointBounds = true;
+  if (options.Certificate.Enabled)
+  {
+    const auto box = detail::CertifiedBox<VDimension>(options.Certificate, result.Positions, source);
+    certificate.emplace(options.Certificate, box.first, box.second);
+    pointBounds = !detail::AllInside<VDimension>(*certificate, result.Positions) ||
+                  !detail::AllInside<VDimension>(*certificate, source);
+  }
   unsigned int shortSteps = 0;
   StepEvaluation<VDimension> evaluation;
   const bool limited = static_cast<bool>(options.StepLimiter);
@@ -109,12 +158,32 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
     // Steps 2-3: displacement, gradient and step length at every sample and constraint point (Eq. 4.6, 4.7,
     // 4.15). The thesis checks only the constraint points; DESIGN.md measured folds that way.
     EvaluateStep<VDimension>(interpolant, result.Positions, evaluation);
-    const double bound = std::min(evaluation.StepLengthBound, StepLengthBound<VDimension>(interpolant, constraints));
+    double bound = std::numeric_limits<double>::infinity();
+    std::string limitedBy = "samples";
+    if (pointBounds)
+    {
+      bound = std::min(evaluation.StepLengthBound, StepLengthBound<VDimension>(interpolant, constraints));
+    }
+    if (certificate)
+    {
+      const double cellBound = certificate->StepLengthBound(interpolant, result.Map, 1.0 / options.SafetyFactor);
+      if (cellBound < bound)
+      {
+        bound = cellBound;
+        const CertificateSummary limits = certificate->Summary();
+        limitedBy = limits.LimitingStencil > 0 ? "stencils" : (limits.LimitingDistortion > 0 ? "distortion" : "det J");
+      }
+    }
+    if (options.SafetyFactor * bound >= 1.0)
+    {
+      limitedBy = "full step";
+    }
     const double proposed = std::min(1.0, options.SafetyFactor * bound);
     double delta = proposed;
     if (limited)
     {
       delta = options.StepLimiter(proposed, result.Positions, evaluation.Displacement);
+      limitedBy = delta < proposed ? "step limiter" : limitedBy;
       if (!(delta > 0.0) || delta > proposed)
       {
         throw std::logic_error("FoldoverFreeDeformationOptions::StepLimiter must return a step in (0, proposed]");
@@ -146,6 +215,10 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
       throw std::logic_error(message.str());
     }
     constraints += delta * displacement;
+    if (certificate)
+    {
+      certificate->Advance(delta);
+    }
     result.Map.AppendStep(std::move(interpolant), delta);
 
     IterationRecord record;
@@ -156,6 +229,8 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
     record.Residual = detail::MaximumDistance<VDimension>(target, constraints);
     record.MinimumStepDeterminant = minimumDeterminant;
     record.ReroutedPairs = static_cast<unsigned int>(plan.Pairs.size());
+    record.LimitedBy = limitedBy;
+    record.CertifiedCells = certificate ? certificate->GetNumberOfCells() : 0;
     record.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.Iterations.push_back(record);
     if (options.Observer)
@@ -182,6 +257,11 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
       if (!anyNew)
       {
         result.StopReason = "stalled: steps shorter than the stall step length and no pair left to reroute";
+        if (certificate && certificate->Summary().LimitingDistortion > 0)
+        {
+          result.StopReason += " (the distortion bound K = " + std::to_string(options.Certificate.MaximumDistortion) +
+                               " held the steps back)";
+        }
         break;
       }
       plan = std::move(replanned);
@@ -191,6 +271,11 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
   result.ConstraintPositions = constraints;
   result.Residual = detail::MaximumDistance<VDimension>(target, constraints);
   result.ReroutedPairs = static_cast<unsigned int>(everRerouted.size());
+  if (certificate)
+  {
+    result.Certificate = certificate->Summary();
+    result.Map.SetCertificate(result.Certificate);
+  }
   return result;
 }
 

@@ -113,6 +113,29 @@ struct RadialKernel
     return Type == KernelType::Biharmonic ? 1.0 : 0.0;
   }
 
+  /** sup over r in [a, b] of max(|phi''(r)|, |phi'(r) / r|), 0 <= a <= b: the spectral norm of the Hessian of
+   * phi(|x - c|) at distance r, whose eigenvalues are phi'' along x - c and phi'/r across it. It bounds how fast the
+   * gradient of one RBF term varies on a ball that stays between distances a and b of its centre (the cell
+   * certificate, Documentation/Algorithm.md). +infinity for a = 0 with TPS (log r) and biharmonic (1/r). */
+  double
+  HessianNormBound(double a, double b) const;
+
+  /** A(r) = phi''(r) - phi'(r)/r for r > 0: the Hessian of phi(|x - c|) is A(r) n n^T + (phi'(r)/r) I with
+   * n = (x - c)/r. */
+  double
+  HessianRadialPart(double r) const;
+
+  /** sup over r in [a, b] of |A'(r)| + 3 |A(r)| / r, 0 <= a <= b: bounds the third derivative tensor of
+   * phi(|x - c|) (d/dv of A n n^T + (phi'/r) I, with |d n/dv| <= 1/r and (phi'/r)' = A / r). +infinity for a = 0 with
+   * TPS (6/r) and biharmonic (4/r^2). */
+  double
+  ThirdDerivativeBound(double a, double b) const;
+
+  /** sup over r in [0, b] of |phi'(r)|: the largest gradient of one RBF term within distance b of its centre (the
+   * one-sided slopes of the biharmonic cusp included). */
+  double
+  SlopeBound(double b) const;
+
   /** The parameter the detail profiles take: 1/sigma^2, 1/a, or 0. */
   double
   ProfileParameter() const;

@@ -10,4 +10,5 @@ foldfree_add_gtest_driver(Core
     ffFoldoverFreeDeformationGTest.cxx
     ffLandmarkPairTableGTest.cxx
     ffDigitalDiffeomorphismGTest.cxx
+    ffCellCertificateGTest.cxx
   LIBRARIES FoldFree::Core)

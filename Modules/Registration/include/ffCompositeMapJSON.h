@@ -128,4 +128,11 @@ ReadCompositeMap(const std::string & path, CompositeMapFileInfo * info = nullptr
 CompositeMapFileInfo
 ReadCompositeMapInfo(const std::string & path);
 
+/** The certificate of a solve as a JSON object (text): the certified box ("domainLower", "domainUpper", LPS mm),
+ * "maximumDistortion" K, the certified singular value range, the cone cells and their range, the cells and
+ * refinements. `foldfree warp` writes it into the transform file's "metadata" as "certifiedDomain" and into its
+ * report as "certificate". */
+std::string
+CertificateSummaryJSON(const CertificateSummary & certificate);
+
 } // namespace foldfree

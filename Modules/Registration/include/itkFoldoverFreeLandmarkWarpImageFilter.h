@@ -10,6 +10,7 @@
 #include "itkInterpolateImageFunction.h"
 #include "itkVector.h"
 
+#include <mutex>
 #include <vector>
 
 namespace itk
@@ -20,18 +21,19 @@ namespace itk
  * voxel (FoldFree's iterative RBF deformation, thesis Sec. 4.2).
  *
  * ITK's convention: the map T goes from the output (fixed) space to the moving space, constraints C^(0) are the
- * fixed landmarks and C* the moving landmarks, and output(x) = moving(T(x)). The sample points of the step-length
- * bound (Eq. 4.15) are the output voxel centres themselves, so det J > 0 holds at every output voxel, and the
- * Jacobian-determinant output is the accumulated analytic product of the steps (chain rule), not a finite
- * difference.
+ * fixed landmarks and C* the moving landmarks, and output(x) = moving(T(x)). The solve certifies the whole box of the
+ * output grid (one voxel of margin) with foldfree::CellCertificate: det J > 0 at every point of it, not only at the
+ * voxel centres, and bounded distortion; it does not depend on the number of voxels. The composite map is then
+ * evaluated once per output voxel; the Jacobian-determinant output is its analytic det J (chain rule). The written
+ * field is measured afterwards by finite differences (central and the strict stencils); see RepairDigitalFolds.
  *
  * Outputs: 0 the warped image; 1 the displacement field u(x) = T(x) - x in LPS mm on the output grid (ITK's
  * convention, usable as itk::DisplacementFieldTransform); 2 the Jacobian determinant det dT/dx.
  * The output grid is the reference image's (SetReferenceImage, UseReferenceImageOn) or origin/spacing/size/
  * direction set explicitly; by default the moving image's own.
  *
- * The solve is global (every voxel takes part in every step length), so the whole output is computed at once;
- * the iteration runs on TBB threads and reports progress, the resampling runs on ITK's threads.
+ * The whole output is computed at once; the iteration runs on TBB threads and reports progress, the resampling runs
+ * on ITK's threads.
  * \ingroup FoldFreeRegistration
  */
 template <typename TInputImage, typename TOutputImage = TInputImage, typename TFieldValueType = float>
@@ -90,7 +92,8 @@ public:
   }
 
   /** Kernel, safety factor, iteration limit, rerouting, observer. A Tolerance <= 0 (the default) means 1e-3 of the
-   * smallest output spacing. */
+   * smallest output spacing. The filter's default options have the cell certificate on (Certificate.Enabled); an empty
+   * certificate domain means the output grid's box with a voxel of margin. */
   void
   SetOptions(const OptionsType & options);
   const OptionsType &
@@ -127,25 +130,37 @@ public:
   itkGetConstMacro(UseReferenceImage, bool);
   itkBooleanMacro(UseReferenceImage);
 
-  /** Off by default. On: every step is also shortened, if need be, until it folds no cell of the piecewise-linear map
-   * through the output voxels that was not folded before (the strict finite-difference criterion of Liu et al. 2024;
-   * foldfree::DigitalDiffeomorphismStepLimiter). det J > 0 at every voxel centre holds either way; see
-   * Documentation/Registration.md for what the check achieves and costs. Implies CountDigitallyFoldedVoxels. */
+  /** Off by default. On: every voxel centre is also a sample of the solve, and every step is shortened, if need be,
+   * until it folds no stencil of the output grid that was not folded before
+   * (foldfree::DigitalDiffeomorphismStepLimiter). The solve then costs a pass over the voxels per step. */
   itkSetMacro(EnforceDigitalDiffeomorphism, bool);
   itkGetConstMacro(EnforceDigitalDiffeomorphism, bool);
   itkBooleanMacro(EnforceDigitalDiffeomorphism);
-  /** Off by default. On: after the solve, count the output voxels that fail the strict finite-difference test
-   * (one pass over the grid, GetDigitallyFoldedVoxels()). */
-  itkSetMacro(CountDigitallyFoldedVoxels, bool);
-  itkGetConstMacro(CountDigitallyFoldedVoxels, bool);
-  itkBooleanMacro(CountDigitallyFoldedVoxels);
-  /** Voxels failing the strict test after the last Update(), if counted (else 0). */
+  /** On by default. The written displacement field is always measured (DisplacementFieldJacobianAnalysis: central
+   * differences and the strict stencils of Liu et al. 2024); when it fails either, the solve is repeated once with
+   * EnforceDigitalDiffeomorphism, and GetRepaired() says so. */
+  itkSetMacro(RepairDigitalFolds, bool);
+  itkGetConstMacro(RepairDigitalFolds, bool);
+  itkBooleanMacro(RepairDigitalFolds);
+  /** Whether the last Update() repeated the solve to repair digital folds. */
+  itkGetConstMacro(Repaired, bool);
+  /** Measured on the displacement field output after the last Update(): voxels failing the strict test, and voxels
+   * whose central-difference det J is <= 0 (the measures any user applies to the written field). */
   itkGetConstMacro(DigitallyFoldedVoxels, SizeValueType);
+  itkGetConstMacro(CentralDifferenceFoldedVoxels, SizeValueType);
+  itkGetConstMacro(MinimumCentralDifferenceJacobianDeterminant, double);
+  itkGetConstMacro(MaximumCentralDifferenceJacobianDeterminant, double);
   /** What the digital-diffeomorphism check did in the last Update(): halvings, steps it could not constrain. */
   const foldfree::DigitalDiffeomorphismStepStatistics &
   GetDigitalDiffeomorphismStatistics() const
   {
     return m_DigitalDiffeomorphismStatistics;
+  }
+  /** What the cell certificate of the last solve certified (domain, cells, singular value range). */
+  const foldfree::CertificateSummary &
+  GetCertificate() const
+  {
+    return m_Certificate;
   }
 
   /** Fixed landmarks may lie this far (in voxels) outside the output grid's voxel centres before it is an error. */
@@ -171,7 +186,7 @@ public:
   itkGetConstMacro(StopReason, std::string);
   itkGetConstMacro(MinimumJacobianDeterminant, double);
   itkGetConstMacro(MaximumJacobianDeterminant, double);
-  /** Output voxels with det J <= 0; 0 by construction, reported so that it can be checked. */
+  /** Output voxels whose analytic det J (chain rule at the voxel centre) is <= 0; 0 by the certificate. */
   itkGetConstMacro(FoldedVoxels, SizeValueType);
   itkGetConstMacro(SolveSeconds, double);
   itkGetConstMacro(ResampleSeconds, double);
@@ -202,7 +217,11 @@ private:
   void
   CheckLandmarks(const OutputImageType * output) const;
   void
-  ResampleRegion(const RegionType & region, const PointMatrixType & positions, const Eigen::VectorXd & logDet);
+  ResampleRegion(const RegionType & region, const foldfree::CompositeMap<ImageDimension> & map);
+  foldfree::DeformationResult<ImageDimension>
+  Solve(const PointMatrixType & fixed, const PointMatrixType & moving, const OptionsType & options, bool enforce);
+  void
+  ResampleAndMeasure(const foldfree::CompositeMap<ImageDimension> & map);
 
   LandmarkContainer m_FixedLandmarks;
   LandmarkContainer m_MovingLandmarks;
@@ -218,8 +237,13 @@ private:
   bool m_UseReferenceImage{ false };
   double m_LandmarkMarginInVoxels{ 0.5 };
   bool m_EnforceDigitalDiffeomorphism{ false };
-  bool m_CountDigitallyFoldedVoxels{ false };
+  bool m_RepairDigitalFolds{ true };
+  bool m_Repaired{ false };
   SizeValueType m_DigitallyFoldedVoxels{ 0 };
+  SizeValueType m_CentralDifferenceFoldedVoxels{ 0 };
+  double m_MinimumCentralDifferenceJacobianDeterminant{ 0.0 };
+  double m_MaximumCentralDifferenceJacobianDeterminant{ 0.0 };
+  foldfree::CertificateSummary m_Certificate;
   foldfree::DigitalDiffeomorphismStepStatistics m_DigitalDiffeomorphismStatistics;
 
   typename TransformType::Pointer m_Transform;
@@ -232,6 +256,7 @@ private:
   SizeValueType m_FoldedVoxels{ 0 };
   double m_SolveSeconds{ 0.0 };
   double m_ResampleSeconds{ 0.0 };
+  std::mutex m_StatisticsMutex;
 };
 
 } // namespace itk

@@ -7,6 +7,7 @@
 #include "ffImageVoxelCentres.h"
 #include "ffInputError.h"
 
+#include "itkDisplacementFieldJacobianAnalysis.h"
 #include "itkImageScanlineIterator.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkMath.h"
@@ -16,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <type_traits>
 
@@ -31,6 +33,7 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   this->SetNthOutput(1, this->MakeOutput(1));
   this->SetNthOutput(2, this->MakeOutput(2));
   m_Options.Tolerance = 0.0;
+  m_Options.Certificate.Enabled = true;
   m_OutputOrigin.Fill(0.0);
   m_OutputSpacing.Fill(1.0);
   m_OutputDirection.SetIdentity();
@@ -238,22 +241,106 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
     {
       userObserver(record);
     }
-    this->UpdateProgress(solveShare * float(foldfree::ResidualProgress(initialResidual, record.Residual, tolerance)));
+    // A repeated solve (RepairDigitalFolds) starts again from 0: progress never goes back.
+    const float progress = solveShare * float(foldfree::ResidualProgress(initialResidual, record.Residual, tolerance));
+    if (progress > this->GetProgress())
+    {
+      this->UpdateProgress(progress);
+    }
   };
 
-  m_DigitalDiffeomorphismStatistics = {};
-  m_DigitallyFoldedVoxels = 0;
-  foldfree::SampleGrid<ImageDimension> grid;
+  // The certified domain: the output grid's box (voxel edges) with a voxel of margin, and the fixed landmarks.
+  if (options.Certificate.DomainLower.size() == 0)
   {
+    const RegionType region = output->GetLargestPossibleRegion();
+    const SpacingType spacing = output->GetSpacing();
+    const double margin = *std::max_element(spacing.Begin(), spacing.End());
+    Eigen::VectorXd lower = Eigen::VectorXd::Constant(ImageDimension, std::numeric_limits<double>::infinity());
+    Eigen::VectorXd upper = -lower;
+    for (unsigned int corner = 0; corner < (1u << ImageDimension); ++corner)
+    {
+      ContinuousIndex<double, ImageDimension> index;
+      for (unsigned int d = 0; d < ImageDimension; ++d)
+      {
+        index[d] = double(region.GetIndex(d)) - 0.5 + (((corner >> d) & 1u) ? double(region.GetSize(d)) : 0.0);
+      }
+      PointType point;
+      output->TransformContinuousIndexToPhysicalPoint(index, point);
+      for (unsigned int d = 0; d < ImageDimension; ++d)
+      {
+        lower(d) = std::min(lower(d), point[d]);
+        upper(d) = std::max(upper(d), point[d]);
+      }
+    }
+    for (Eigen::Index k = 0; k < fixed.rows(); ++k)
+    {
+      lower = lower.cwiseMin(fixed.row(k).transpose());
+      upper = upper.cwiseMax(fixed.row(k).transpose());
+    }
+    options.Certificate.DomainLower = lower.array() - margin;
+    options.Certificate.DomainUpper = upper.array() + margin;
+  }
+
+  this->UpdateProgress(0.0f);
+  m_Repaired = false;
+  foldfree::DeformationResult<ImageDimension> result = Solve(fixed, moving, options, m_EnforceDigitalDiffeomorphism);
+  const auto solved = Clock::now();
+  m_SolveSeconds = std::chrono::duration<double>(solved - start).count();
+  this->UpdateProgress(std::max(solveShare, this->GetProgress()));
+  ResampleAndMeasure(result.Map);
+  if (m_RepairDigitalFolds && !m_EnforceDigitalDiffeomorphism &&
+      (m_DigitallyFoldedVoxels > 0 || m_CentralDifferenceFoldedVoxels > 0))
+  {
+    // The certificate holds for the smooth map; the written grid failed a finite-difference test: solve again with
+    // every voxel checked in every step.
+    result = Solve(fixed, moving, options, true);
+    m_Repaired = true;
+    m_SolveSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    ResampleAndMeasure(result.Map);
+  }
+  m_Iterations = result.Iterations;
+  m_Converged = result.Converged;
+  m_Residual = result.Residual;
+  m_StopReason = result.StopReason;
+  m_Certificate = result.Certificate;
+  m_Transform = TransformType::New();
+  typename TransformType::OptionsType transformOptions = options;
+  transformOptions.Observer = nullptr;
+  transformOptions.StepLimiter = m_Options.StepLimiter; // not the grid-bound digital check
+  m_Transform->SetOptions(transformOptions);
+  m_Transform->SetCompositeMap(std::move(result.Map));
+  m_ResampleSeconds = std::chrono::duration<double>(Clock::now() - solved).count();
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
+auto
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::Solve(const PointMatrixType & fixed,
+                                                                                       const PointMatrixType & moving,
+                                                                                       const OptionsType & baseOptions,
+                                                                                       bool enforce)
+  -> foldfree::DeformationResult<ImageDimension>
+{
+  OutputImageType * output = this->GetOutput();
+  OptionsType options = baseOptions;
+  m_DigitalDiffeomorphismStatistics = {};
+  // The certified cells cover every point of the output box, so the voxels need not be samples; with the strict
+  // check enforced they are, and each step is shortened until no stencil of the grid folds.
+  PointMatrixType samples(0, ImageDimension);
+  if (!options.Certificate.Enabled)
+  {
+    // Without the certificate (wave 1, for comparison) Eq. 4.15 holds at the samples only: every voxel is one.
+    samples = foldfree::ImageVoxelCentres<ImageDimension>(output);
+  }
+  if (enforce)
+  {
+    foldfree::SampleGrid<ImageDimension> grid;
     const RegionType region = output->GetBufferedRegion();
     for (unsigned int d = 0; d < ImageDimension; ++d)
     {
       grid.Size[d] = static_cast<Eigen::Index>(region.GetSize(d));
     }
     grid.OrientationSign = vnl_determinant(output->GetDirection().GetVnlMatrix().as_ref()) > 0.0 ? 1.0 : -1.0;
-  }
-  if (m_EnforceDigitalDiffeomorphism)
-  {
     auto digitalLimiter =
       foldfree::DigitalDiffeomorphismStepLimiter<ImageDimension>(grid, 1.0 / 64.0, &m_DigitalDiffeomorphismStatistics);
     const auto userLimiter = options.StepLimiter;
@@ -264,72 +351,64 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
       return digitalLimiter(
         userLimiter ? userLimiter(proposed, positions, displacement) : proposed, positions, displacement);
     };
+    samples = foldfree::ImageVoxelCentres<ImageDimension>(output);
   }
-
-  this->UpdateProgress(0.0f);
-  foldfree::DeformationResult<ImageDimension> result;
+  try
   {
-    PointMatrixType samples = foldfree::ImageVoxelCentres<ImageDimension>(output);
-    try
-    {
-      // The voxel centres become the result's positions in place: one 24-byte-per-voxel array less at the peak.
-      result = foldfree::DeformFoldoverFree<ImageDimension>(std::move(samples), fixed, moving, options);
-    }
-    catch (const foldfree::InputError & error)
-    {
-      itkExceptionMacro(<< error.what());
-    }
+    return foldfree::DeformFoldoverFree<ImageDimension>(std::move(samples), fixed, moving, options);
   }
-  if (m_EnforceDigitalDiffeomorphism || m_CountDigitallyFoldedVoxels)
+  catch (const foldfree::InputError & error)
   {
-    m_DigitallyFoldedVoxels =
-      SizeValueType(foldfree::CountDigitallyFoldedVoxels<ImageDimension>(grid, result.Positions));
+    itkExceptionMacro(<< error.what());
   }
-  m_Iterations = result.Iterations;
-  m_Converged = result.Converged;
-  m_Residual = result.Residual;
-  m_StopReason = result.StopReason;
-  m_Transform = TransformType::New();
-  typename TransformType::OptionsType transformOptions = options;
-  transformOptions.Observer = nullptr;
-  transformOptions.StepLimiter = m_Options.StepLimiter; // not the grid-bound digital check
-  m_Transform->SetOptions(transformOptions);
-  m_Transform->SetCompositeMap(std::move(result.Map));
-  const auto solved = Clock::now();
-  m_SolveSeconds = std::chrono::duration<double>(solved - start).count();
-  this->UpdateProgress(solveShare);
+}
 
+template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
+void
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::ResampleAndMeasure(
+  const foldfree::CompositeMap<ImageDimension> & map)
+{
+  OutputImageType * output = this->GetOutput();
   m_Interpolator->SetInputImage(this->GetInput());
-  ProgressTransformer resampleProgress(solveShare, 1.0f, this);
+  constexpr float solveShare = 0.85f;
+  const float first = std::max(solveShare, this->GetProgress());
+  ProgressTransformer resampleProgress(first, std::max(first, 0.95f), this);
+  m_MinimumJacobianDeterminant = std::numeric_limits<double>::infinity();
+  m_MaximumJacobianDeterminant = -std::numeric_limits<double>::infinity();
+  m_FoldedVoxels = 0;
   this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
     output->GetRequestedRegion(),
-    [this, &result](const RegionType & region)
-    { this->ResampleRegion(region, result.Positions, result.LogJacobianDeterminant); },
+    [this, &map](const RegionType & region) { this->ResampleRegion(region, map); },
     resampleProgress.GetProcessObject());
 
-  const Eigen::VectorXd & logDet = result.LogJacobianDeterminant;
-  m_MinimumJacobianDeterminant = logDet.size() ? std::exp(logDet.minCoeff()) : 1.0;
-  m_MaximumJacobianDeterminant = logDet.size() ? std::exp(logDet.maxCoeff()) : 1.0;
-  // Counted from the accumulated product itself: each step's det(I + delta G) > 0 at every voxel, so the log is
-  // finite; a non-finite value would mean a step took det <= 0.
-  m_FoldedVoxels = SizeValueType((!logDet.array().isFinite()).count());
-  m_ResampleSeconds = std::chrono::duration<double>(Clock::now() - solved).count();
+  // The written field, measured as any user would: direction-correct central differences and the strict stencils.
+  auto field = DisplacementFieldType::New();
+  field->Graft(this->GetDisplacementField());
+  auto analysis = DisplacementFieldJacobianAnalysis<DisplacementFieldType>::New();
+  analysis->SetDisplacementField(field);
+  analysis->Update();
+  m_DigitallyFoldedVoxels = analysis->GetDigitalDiffeomorphismFoldedVoxels();
+  m_CentralDifferenceFoldedVoxels = analysis->GetCentralDifferenceFoldedVoxels();
+  m_MinimumCentralDifferenceJacobianDeterminant = analysis->GetMinimumJacobianDeterminant();
+  m_MaximumCentralDifferenceJacobianDeterminant = analysis->GetMaximumJacobianDeterminant();
+  this->UpdateProgress(std::max(0.95f, this->GetProgress()));
 }
 
 template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
 void
 FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::ResampleRegion(
   const RegionType & region,
-  const PointMatrixType & positions,
-  const Eigen::VectorXd & logDet)
+  const foldfree::CompositeMap<ImageDimension> & map)
 {
+  using MapType = foldfree::CompositeMap<ImageDimension>;
+  constexpr int W = MapType::BlockWidth;
   OutputImageType * output = this->GetOutput();
   DisplacementFieldType * field = this->GetDisplacementField();
   JacobianImageType * jacobian = this->GetJacobianDeterminantImage();
   const InputImageType * moving = this->GetInput();
   using Accumulate = typename NumericTraits<OutputPixelType>::RealType;
-  // One scan line at a time: the three outputs share the grid, so their iterators advance together, and the voxel
-  // centre moves by the first index axis' physical step along a line.
+  // One scan line at a time, W voxels per map evaluation: the three outputs share the grid, so their iterators
+  // advance together, and the voxel centre moves by the first index axis' physical step along a line.
   ImageScanlineIterator<OutputImageType> it(output, region);
   ImageScanlineIterator<DisplacementFieldType> fieldIt(field, region);
   ImageScanlineIterator<JacobianImageType> jacobianIt(jacobian, region);
@@ -342,41 +421,66 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   {
     step[d] = output->GetDirection()(d, 0) * output->GetSpacing()[0];
   }
+  typename MapType::VectorType centres[W];
+  typename MapType::VectorType images[W];
+  typename MapType::MatrixType jacobians[W];
+  double minimum = std::numeric_limits<double>::infinity();
+  double maximum = -minimum;
+  SizeValueType folded = 0;
+  const SizeValueType lineLength = region.GetSize(0);
   for (; !it.IsAtEnd(); it.NextLine(), fieldIt.NextLine(), jacobianIt.NextLine())
   {
-    const IndexType first = it.GetIndex();
-    output->TransformIndexToPhysicalPoint(first, lineStart);
-    Eigen::Index offset = static_cast<Eigen::Index>(output->ComputeOffset(first));
-    for (double i = 0.0; !it.IsAtEndOfLine(); ++it, ++fieldIt, ++jacobianIt, ++offset, i += 1.0)
+    output->TransformIndexToPhysicalPoint(it.GetIndex(), lineStart);
+    for (SizeValueType first = 0; first < lineLength; first += W)
     {
-      for (unsigned int d = 0; d < ImageDimension; ++d)
+      const int count = int(std::min<SizeValueType>(W, lineLength - first));
+      for (int s = 0; s < count; ++s)
       {
-        mapped[d] = positions(offset, d);
-        displacement[d] = static_cast<TFieldValueType>(positions(offset, d) - (lineStart[d] + step[d] * i));
-      }
-      fieldIt.Set(displacement);
-      jacobianIt.Set(static_cast<TFieldValueType>(std::exp(logDet(offset))));
-      moving->TransformPhysicalPointToContinuousIndex(mapped, movingIndex);
-      if (m_Interpolator->IsInsideBuffer(movingIndex))
-      {
-        const Accumulate value = static_cast<Accumulate>(m_Interpolator->EvaluateAtContinuousIndex(movingIndex));
-        if constexpr (std::is_integral<OutputPixelType>::value)
+        for (unsigned int d = 0; d < ImageDimension; ++d)
         {
-          const Accumulate low = static_cast<Accumulate>(NumericTraits<OutputPixelType>::NonpositiveMin());
-          const Accumulate high = static_cast<Accumulate>(NumericTraits<OutputPixelType>::max());
-          it.Set(static_cast<OutputPixelType>(std::round(std::clamp(value, low, high))));
+          centres[s](d) = lineStart[d] + step[d] * double(first + SizeValueType(s));
+        }
+      }
+      map.TransformBlock(centres, count, images, jacobians);
+      for (int s = 0; s < count; ++s, ++it, ++fieldIt, ++jacobianIt)
+      {
+        for (unsigned int d = 0; d < ImageDimension; ++d)
+        {
+          mapped[d] = images[s](d);
+          displacement[d] = static_cast<TFieldValueType>(images[s](d) - centres[s](d));
+        }
+        const double determinant = jacobians[s].determinant();
+        minimum = std::min(minimum, determinant);
+        maximum = std::max(maximum, determinant);
+        folded += !(determinant > 0.0);
+        fieldIt.Set(displacement);
+        jacobianIt.Set(static_cast<TFieldValueType>(determinant));
+        moving->TransformPhysicalPointToContinuousIndex(mapped, movingIndex);
+        if (m_Interpolator->IsInsideBuffer(movingIndex))
+        {
+          const Accumulate value = static_cast<Accumulate>(m_Interpolator->EvaluateAtContinuousIndex(movingIndex));
+          if constexpr (std::is_integral<OutputPixelType>::value)
+          {
+            const Accumulate low = static_cast<Accumulate>(NumericTraits<OutputPixelType>::NonpositiveMin());
+            const Accumulate high = static_cast<Accumulate>(NumericTraits<OutputPixelType>::max());
+            it.Set(static_cast<OutputPixelType>(std::round(std::clamp(value, low, high))));
+          }
+          else
+          {
+            it.Set(static_cast<OutputPixelType>(value));
+          }
         }
         else
         {
-          it.Set(static_cast<OutputPixelType>(value));
+          it.Set(m_DefaultPixelValue);
         }
-      }
-      else
-      {
-        it.Set(m_DefaultPixelValue);
       }
     }
   }
+  const std::lock_guard<std::mutex> lock(m_StatisticsMutex);
+  m_MinimumJacobianDeterminant = std::min(m_MinimumJacobianDeterminant, minimum);
+  m_MaximumJacobianDeterminant = std::max(m_MaximumJacobianDeterminant, maximum);
+  m_FoldedVoxels += folded;
 }
 
 template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
@@ -399,8 +503,13 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   os << indent << "EnforceDigitalDiffeomorphism: " << (m_EnforceDigitalDiffeomorphism ? "On" : "Off") << " ("
      << m_DigitalDiffeomorphismStatistics.Halvings << " halvings, "
      << m_DigitalDiffeomorphismStatistics.UnconstrainedSteps << " unconstrained steps)" << std::endl;
-  os << indent << "CountDigitallyFoldedVoxels: " << (m_CountDigitallyFoldedVoxels ? "On" : "Off") << " ("
-     << m_DigitallyFoldedVoxels << " voxels)" << std::endl;
+  os << indent << "RepairDigitalFolds: " << (m_RepairDigitalFolds ? "On" : "Off") << (m_Repaired ? " (repaired)" : "")
+     << std::endl;
+  os << indent << "Written field: " << m_CentralDifferenceFoldedVoxels << " central-difference folds, "
+     << m_DigitallyFoldedVoxels << " strict-test failures" << std::endl;
+  os << indent << "Certificate: " << m_Certificate.Cells << " cells, singular values in ["
+     << m_Certificate.SingularValueLower << ", " << m_Certificate.SingularValueUpper << "], K "
+     << m_Certificate.MaximumDistortion << std::endl;
   os << indent << "Iterations: " << m_Iterations.size() << ", converged " << (m_Converged ? "yes" : "no")
      << ", residual " << m_Residual << std::endl;
   os << indent << "Jacobian determinant: min " << m_MinimumJacobianDeterminant << ", max "

@@ -837,4 +837,37 @@ ReadCompositeMap<2>(const std::string &, CompositeMapFileInfo *);
 template CompositeMap<3>
 ReadCompositeMap<3>(const std::string &, CompositeMapFileInfo *);
 
+std::string
+CertificateSummaryJSON(const CertificateSummary & certificate)
+{
+  // JSON has no infinity: an unbounded value is written as null.
+  const auto number = [](double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); };
+  const auto vector = [](const Eigen::VectorXd & v)
+  {
+    Json values = Json::array();
+    for (Eigen::Index k = 0; k < v.size(); ++k)
+    {
+      values.push_back(v(k));
+    }
+    return values;
+  };
+  Json json;
+  json["enabled"] = certificate.Enabled;
+  json["domainLower"] = vector(certificate.DomainLower);
+  json["domainUpper"] = vector(certificate.DomainUpper);
+  json["certifies"] = "det J > 0 at every point of the box; singular values of J within the range below";
+  json["maximumDistortion"] = number(certificate.MaximumDistortion);
+  json["singularValueLower"] = number(certificate.SingularValueLower);
+  json["singularValueUpper"] = number(certificate.SingularValueUpper);
+  json["coneCells"] = certificate.ConeCells;
+  json["coneSingularValueLower"] = number(certificate.ConeCells > 0 ? certificate.ConeSingularValueLower : 0.0);
+  json["coneSingularValueUpper"] = number(certificate.ConeSingularValueUpper);
+  json["stencilSpacing"] = certificate.StencilSpacing;
+  json["stencilCertifiedFraction"] = certificate.StencilCertifiedFraction;
+  json["cells"] = certificate.Cells;
+  json["refinements"] = certificate.Refinements;
+  json["depth"] = certificate.Depth;
+  return json.dump();
+}
+
 } // namespace foldfree

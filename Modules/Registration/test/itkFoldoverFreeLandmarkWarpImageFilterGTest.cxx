@@ -72,7 +72,6 @@ protected:
     s_Filter->SetMovingImage(s_Moving);
     s_Filter->SetFixedLandmarks(s_Fixed);
     s_Filter->SetMovingLandmarks(s_Target);
-    s_Filter->CountDigitallyFoldedVoxelsOn();
     s_Filter->Update();
   }
 
@@ -188,13 +187,14 @@ TEST_F(Colin27Warp, FieldHasNoCentralDifferenceFoldsAndTheStrictTestMatchesTheRe
   analysis->Update();
   EXPECT_EQ(analysis->GetCentralDifferenceFoldedVoxels(), 0u);
   EXPECT_GT(analysis->GetMinimumJacobianDeterminant(), 0.0);
-  // The strict test on the default biharmonic kernel: the piecewise-linear map through the 1 mm voxels folds in
-  // the sheared region between the swapping landmarks although the smooth map has det J > 0 at every voxel
-  // centre (measured: 143 of 7.1 M voxels, all within 12 mm of the swapping pair). The filter's own count (Core,
-  // double positions) and the ITK analysis of the written float field agree. The smooth-kernel test below passes
-  // the strict test everywhere.
+  // The filter measures its own field and, since the first solve's grid failed the strict test, solved again with every
+  // voxel checked; its counts and the ITK analysis of the written float field agree. The default biharmonic kernel
+  // still fails the strict test at its cone points, the landmarks (measured: 79 of 7.1 M voxels, against 143 before
+  // wave 2; the Gaussian kernel below passes it everywhere).
+  EXPECT_TRUE(s_Filter->GetRepaired());
   EXPECT_EQ(analysis->GetDigitalDiffeomorphismFoldedVoxels(), s_Filter->GetDigitallyFoldedVoxels());
-  EXPECT_LT(analysis->GetDigitalDiffeomorphismFoldedVoxels(), 1000u);
+  EXPECT_LT(analysis->GetDigitalDiffeomorphismFoldedVoxels(), 143u);
+  EXPECT_EQ(analysis->GetCentralDifferenceFoldedVoxels(), s_Filter->GetCentralDifferenceFoldedVoxels());
 
   // Where the map is smooth (away from the biharmonic kernel's cusps at the landmarks), central differences of
   // the field agree with the analytic Jacobian from the chain rule.

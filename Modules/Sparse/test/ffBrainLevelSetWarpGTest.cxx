@@ -265,6 +265,12 @@ protected:
     filter->SetFixedLandmarks(fixedPoints);
     filter->SetMovingLandmarks(movingPoints);
     filter->SetDefaultPixelValue(100.0f);
+    // The sparse warp checks its candidate voxels as samples (wave 1): compare it with the dense warp that does the
+    // same.
+    auto options = filter->GetOptions();
+    options.Certificate.Enabled = false;
+    filter->SetOptions(options);
+    filter->RepairDigitalFoldsOff();
     filter->Update();
     EXPECT_TRUE(filter->GetConverged()) << filter->GetStopReason();
     EXPECT_EQ(filter->GetFoldedVoxels(), 0u);
