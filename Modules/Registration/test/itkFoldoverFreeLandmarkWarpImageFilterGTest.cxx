@@ -72,6 +72,11 @@ protected:
     s_Filter->SetMovingImage(s_Moving);
     s_Filter->SetFixedLandmarks(s_Fixed);
     s_Filter->SetMovingLandmarks(s_Target);
+    // The main job's kernel: wide against the landmark spacing, so the written field passes the strict test without a
+    // repeated solve (the biharmonic kernel's cone points do not: WarpCommand.ExitsNonZeroWhenTheWrittenFieldFails...).
+    auto options = s_Filter->GetOptions();
+    options.Kernel = { foldfree::KernelType::Gaussian, 30.0 };
+    s_Filter->SetOptions(options);
     s_Filter->Update();
   }
 
@@ -187,13 +192,12 @@ TEST_F(Colin27Warp, FieldHasNoCentralDifferenceFoldsAndTheStrictTestMatchesTheRe
   analysis->Update();
   EXPECT_EQ(analysis->GetCentralDifferenceFoldedVoxels(), 0u);
   EXPECT_GT(analysis->GetMinimumJacobianDeterminant(), 0.0);
-  // The filter measures its own field and, since the first solve's grid failed the strict test, solved again with every
-  // voxel checked; its counts and the ITK analysis of the written float field agree. The default biharmonic kernel
-  // still fails the strict test at its cone points, the landmarks (measured: 79 of 7.1 M voxels, against 143 before
-  // wave 2; the Gaussian kernel below passes it everywhere).
-  EXPECT_TRUE(s_Filter->GetRepaired());
+  // The filter measures its own field; its counts and the ITK analysis of the written float field agree. With the
+  // Gaussian (sigma 30 mm) the certified solve's grid passes the strict test at once (measured: 0 of 7.1 M voxels;
+  // the wave-1 biharmonic solve failed it on 143).
+  EXPECT_FALSE(s_Filter->GetRepaired());
   EXPECT_EQ(analysis->GetDigitalDiffeomorphismFoldedVoxels(), s_Filter->GetDigitallyFoldedVoxels());
-  EXPECT_LT(analysis->GetDigitalDiffeomorphismFoldedVoxels(), 143u);
+  EXPECT_EQ(analysis->GetDigitalDiffeomorphismFoldedVoxels(), 0u);
   EXPECT_EQ(analysis->GetCentralDifferenceFoldedVoxels(), s_Filter->GetCentralDifferenceFoldedVoxels());
 
   // Where the map is smooth (away from the biharmonic kernel's cusps at the landmarks), central differences of
@@ -246,7 +250,9 @@ TEST_F(Colin27Warp, FieldHasNoCentralDifferenceFoldsAndTheStrictTestMatchesTheRe
     ++compared;
   }
   EXPECT_GT(compared, 500000u);
-  EXPECT_LT(largest, 1e-2);
+  // A 1 mm central difference is off by O(h^2 u''') of the analytic value: measured 2.3 % at worst with the fixture's
+  // Gaussian (sigma 30 mm), 1 % with the wave-1 biharmonic map.
+  EXPECT_LT(largest, 3e-2);
 }
 
 TEST_F(Colin27Warp, ITKsJacobianFilterIgnoresTheImageDirection)
