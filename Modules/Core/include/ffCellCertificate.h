@@ -93,6 +93,14 @@ public:
   CertificateSummary
   Summary() const;
 
+  /** Which cells limited the last StepLengthBound, by reason (the Limiting* counts of the summary), without the pass
+   * over every cell that Summary makes. */
+  const CertificateSummary &
+  GetLastLimits() const
+  {
+    return m_LastLimits;
+  }
+
   /** True if `point` lies in the certified box. */
   bool
   Contains(const VectorT & point) const;

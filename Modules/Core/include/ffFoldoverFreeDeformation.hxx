@@ -170,7 +170,7 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
       if (cellBound < bound)
       {
         bound = cellBound;
-        const CertificateSummary limits = certificate->Summary();
+        const CertificateSummary & limits = certificate->GetLastLimits();
         limitedBy = limits.LimitingStencil > 0 ? "stencils" : (limits.LimitingDistortion > 0 ? "distortion" : "det J");
       }
     }
@@ -257,7 +257,7 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
       if (!anyNew)
       {
         result.StopReason = "stalled: steps shorter than the stall step length and no pair left to reroute";
-        if (certificate && certificate->Summary().LimitingDistortion > 0)
+        if (certificate && certificate->GetLastLimits().LimitingDistortion > 0)
         {
           result.StopReason += " (the distortion bound K = " + std::to_string(options.Certificate.MaximumDistortion) +
                                " held the steps back)";

@@ -327,11 +327,6 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   // The certified cells cover every point of the output box, so the voxels need not be samples; with the strict
   // check enforced they are, and each step is shortened until no stencil of the grid folds.
   PointMatrixType samples(0, ImageDimension);
-  if (!options.Certificate.Enabled)
-  {
-    // Without the certificate (wave 1, for comparison) Eq. 4.15 holds at the samples only: every voxel is one.
-    samples = foldfree::ImageVoxelCentres<ImageDimension>(output);
-  }
   if (enforce)
   {
     foldfree::SampleGrid<ImageDimension> grid;
@@ -351,6 +346,10 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
       return digitalLimiter(
         userLimiter ? userLimiter(proposed, positions, displacement) : proposed, positions, displacement);
     };
+  }
+  // Without the certificate (wave 1, for comparison) Eq. 4.15 holds at the samples only: every voxel is one.
+  if (enforce || !options.Certificate.Enabled)
+  {
     samples = foldfree::ImageVoxelCentres<ImageDimension>(output);
   }
   try
