@@ -8,7 +8,7 @@ packages=(
   # toolchain
   cmake ninja-build g++ ccache pkg-config clang-format
   # Core and the command line
-  libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # Registration (ITK 5.2; FFTW and the GDCM tools keep ITK's CMake configuration quiet and complete)

@@ -26,6 +26,11 @@ using CommandFunction = int (*)(const std::vector<std::string> & args, std::ostr
 void
 CheckOutputPath(const std::string & path, bool overwrite, const std::string & option);
 
+/** Throws InputError if an output path is one of the inputs (through links and relative paths too), or two outputs
+ * are the same file; empty paths are skipped. Called before any work, with or without --force. */
+void
+CheckDistinctPaths(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
+
 /** Parses a kernel option: `tps`, `biharmonic` (or `r`), `gaussian:SIGMA`, `wendland:RADIUS` (mm). Throws
  * InputError naming `option` and listing the accepted forms. */
 RadialKernel
@@ -33,8 +38,10 @@ ParseKernelOption(const std::string & text, const std::string & option);
 
 /** \class StagedOutputs
  * \brief All-or-nothing output files: each output is written to a temporary file in its destination folder (same
- * extension, so ITK picks the same image IO), and Commit() renames them all into place once every one was written.
- * Without Commit() (an exception, an early return) the temporary files are removed: no partial outputs.
+ * extension, so ITK picks the same image IO), and Commit() moves them all into place once every one was written.
+ * Without Commit() (an exception, an early return, SIGINT/SIGTERM/SIGHUP: ffTemporaryFiles.h) the temporary files
+ * are removed: no partial outputs. Commit() replaces the set or nothing: it refuses a file that was not written or
+ * an output that appeared since it was staged (another run), and restores the files it replaced when a move fails.
  */
 class StagedOutputs
 {
@@ -54,7 +61,14 @@ public:
   Commit();
 
 private:
-  std::vector<std::pair<std::string, std::string>> m_Files; // (temporary, final)
+  struct StagedFile
+  {
+    std::string Temporary;
+    std::string Final;
+    /** The final path existed when the file was staged (--force): else one that appears meanwhile is not replaced. */
+    bool Existed{ false };
+  };
+  std::vector<StagedFile> m_Files;
   bool m_Committed{ false };
 };
 

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <optional>
 
 namespace foldfree
@@ -14,6 +16,23 @@ namespace foldfree
 inline std::optional<int>
 ParseCommandLine(CLI::App & app, const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
 {
+  // CLI11 reads "nan" and "inf" as numbers, and its range checks let NaN through (every comparison is false): no
+  // option of any command takes a non-finite number.
+  const CLI::Validator finite(
+    [](std::string & value) -> std::string
+    {
+      char * end = nullptr;
+      const double number = std::strtod(value.c_str(), &end);
+      return end != value.c_str() && !std::isfinite(number) ? "must be a finite number, not " + value : std::string();
+    },
+    "");
+  for (CLI::Option * option : app.get_options())
+  {
+    if (option->get_type_name().rfind("FLOAT", 0) == 0)
+    {
+      option->check(finite);
+    }
+  }
   try
   {
     // CLI11 takes a vector in reverse order.

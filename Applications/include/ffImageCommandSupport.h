@@ -46,10 +46,6 @@ SecondsSince(std::chrono::steady_clock::time_point start)
 int
 RunReportingErrors(const std::string & command, std::ostream & err, const std::function<int()> & work);
 
-/** Throws InputError if an output path is one of the inputs, or two outputs are the same file. */
-void
-CheckDistinctPaths(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs);
-
 /** Writes `text` to `path` (a staged temporary file); `finalPath` names the file in errors. */
 void
 WriteText(const std::string & path, const std::string & text, const std::string & finalPath);

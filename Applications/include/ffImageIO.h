@@ -18,7 +18,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <sstream>
+#include <type_traits>
 
 namespace foldfree
 {
@@ -38,10 +41,35 @@ ITKErrorMessage(const itk::ExceptionObject & error)
 itk::ImageIOBase::Pointer
 ReadImageHeader(const std::string & path, const std::string & option);
 
+/** Throws InputError naming `option` and `path` when a NIfTI file (.nii, .nii.gz) holds fewer bytes than its header
+ * declares, or a NaN or infinite floating-point value (naming the first voxel): ITK's reader fills the missing voxels
+ * with 0 and sets non-finite values to 0, and reports success. Other formats are left to ITK. */
+void
+CheckImageDataComplete(const std::string & path, const std::string & option);
+
+namespace detail
+{
+template <typename T>
+struct IsFloatingPixel : std::is_floating_point<T>
+{
+};
+template <typename T, unsigned int N>
+struct IsFloatingPixel<itk::Vector<T, N>> : std::is_floating_point<T>
+{
+};
+} // namespace detail
+
+/** Reads an image; a missing or unreadable file, a truncated NIfTI file and (for floating-point pixels) a NaN or
+ * infinite value are InputErrors naming `option`, `path` and, for a value, the first voxel's 0-based index. */
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const std::string & path, const std::string & option)
 {
+  if (std::filesystem::is_directory(path))
+  {
+    throw InputError(option + " '" + path + "': is a folder, not an image file");
+  }
+  CheckImageDataComplete(path, option);
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(path);
   try
@@ -50,9 +78,37 @@ ReadImage(const std::string & path, const std::string & option)
   }
   catch (const itk::ExceptionObject & error)
   {
-    throw InputError(option + " '" + path + "': cannot read the image: " + error.GetDescription());
+    throw InputError(option + " '" + path + "': cannot read the image: " + ITKErrorMessage(error));
   }
-  return reader->GetOutput();
+  typename TImage::Pointer image = reader->GetOutput();
+  using PixelType = typename TImage::PixelType;
+  if constexpr (detail::IsFloatingPixel<PixelType>::value)
+  {
+    itk::ImageRegionConstIterator<TImage> it(image, image->GetBufferedRegion());
+    for (; !it.IsAtEnd(); ++it)
+    {
+      bool finite = true;
+      if constexpr (std::is_floating_point_v<PixelType>)
+      {
+        finite = std::isfinite(it.Get());
+      }
+      else
+      {
+        for (unsigned int c = 0; c < PixelType::Dimension; ++c)
+        {
+          finite = finite && std::isfinite(it.Get()[c]);
+        }
+      }
+      if (!finite)
+      {
+        std::ostringstream index;
+        index << it.GetIndex();
+        throw InputError(option + " '" + path + "': voxel " + index.str() +
+                         " holds a NaN or infinite value (a field or image must be finite everywhere)");
+      }
+    }
+  }
+  return image;
 }
 
 template <typename TImage>

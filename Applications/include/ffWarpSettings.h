@@ -31,6 +31,7 @@ struct WarpSettings
   double SafetyFactor{ 0.9 };
   unsigned int MaximumIterations{ 200 };
   bool NoReroute{ false };
+  bool PairByOrder{ false };
   std::string DigitalDiffeomorphism{ "repair" };
   double MaximumDistortion{ std::numeric_limits<double>::infinity() };
   bool NoCertificate{ false };

@@ -246,6 +246,7 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     if (!settings.Report.empty())
     {
       CheckOutputPath(settings.Report, settings.Force, "--report");
+      CheckDistinctPaths({ settings.Landmarks }, { settings.Report });
     }
     const LandmarkPairTable table = ReadLandmarkPairTable(settings.Landmarks);
     if (table.Dimension == 2)

@@ -7,19 +7,217 @@
 #include "itkImageIOBase.h"
 #include "itkImageIOFactory.h"
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <optional>
+#include <vector>
 
 #include <unistd.h>
 
 namespace foldfree
 {
 
+namespace
+{
+// The bytes of a NIfTI-1 or NIfTI-2 file (decompressed for .nii.gz), counted up to `enough`; nothing if the file is
+// not a single-file NIfTI.
+struct NIfTISize
+{
+  std::uint64_t Expected{ 0 };
+  std::uint64_t Present{ 0 };
+  /** Floating-point values that are NaN or infinite (niftilib's reader, under ITK's, sets them to 0 silently). */
+  std::uint64_t NonFinite{ 0 };
+  std::array<std::uint64_t, 3> FirstNonFinite{};
+};
+
+template <typename T>
+T
+ReadAt(const unsigned char * bytes, std::size_t offset, bool swap)
+{
+  unsigned char copy[sizeof(T)];
+  std::memcpy(copy, bytes + offset, sizeof(T));
+  if (swap)
+  {
+    std::reverse(copy, copy + sizeof(T));
+  }
+  T value;
+  std::memcpy(&value, copy, sizeof(T));
+  return value;
+}
+
+std::optional<NIfTISize>
+MeasureNIfTI(const std::string & path)
+{
+  const std::string lower = [&path]()
+  {
+    std::string text = path;
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return text;
+  }();
+  const auto endsWith = [&lower](const char * suffix)
+  {
+    const std::size_t n = std::strlen(suffix);
+    return lower.size() >= n && lower.compare(lower.size() - n, n, suffix) == 0;
+  };
+  if (!endsWith(".nii") && !endsWith(".nii.gz"))
+  {
+    return std::nullopt;
+  }
+  gzFile file = gzopen(path.c_str(), "rb"); // reads uncompressed files as they are
+  if (!file)
+  {
+    return std::nullopt;
+  }
+  unsigned char header[540] = {};
+  const int got = gzread(file, header, sizeof(header));
+  NIfTISize size;
+  std::uint64_t voxels = 1;
+  std::uint64_t bitsPerVoxel = 0;
+  double offset = 0.0;
+  int datatype = 0;
+  std::array<std::uint64_t, 3> spatial{ 1, 1, 1 };
+  const std::int32_t first = ReadAt<std::int32_t>(header, 0, false);
+  const bool swapped = first != 348 && first != 540;
+  const std::int32_t sizeofHeader = ReadAt<std::int32_t>(header, 0, swapped);
+  if (got >= 348 && sizeofHeader == 348)
+  {
+    const int dimensions = ReadAt<std::int16_t>(header, 40, swapped);
+    for (int d = 1; d <= std::clamp(dimensions, 0, 7); ++d)
+    {
+      const std::uint64_t n =
+        std::uint64_t(std::max<std::int16_t>(1, ReadAt<std::int16_t>(header, 40 + 2 * d, swapped)));
+      voxels *= n;
+      if (d <= 3)
+      {
+        spatial[std::size_t(d - 1)] = n;
+      }
+    }
+    datatype = ReadAt<std::int16_t>(header, 70, swapped);
+    bitsPerVoxel = std::uint64_t(std::max<std::int16_t>(0, ReadAt<std::int16_t>(header, 72, swapped)));
+    offset = std::max(352.0, double(ReadAt<float>(header, 108, swapped)));
+  }
+  else if (got >= 540 && sizeofHeader == 540)
+  {
+    const std::int64_t dimensions = ReadAt<std::int64_t>(header, 16, swapped);
+    for (int d = 1; d <= int(std::clamp<std::int64_t>(dimensions, 0, 7)); ++d)
+    {
+      const std::uint64_t n =
+        std::uint64_t(std::max<std::int64_t>(1, ReadAt<std::int64_t>(header, 16 + 8 * d, swapped)));
+      voxels *= n;
+      if (d <= 3)
+      {
+        spatial[std::size_t(d - 1)] = n;
+      }
+    }
+    datatype = ReadAt<std::int16_t>(header, 12, swapped);
+    bitsPerVoxel = std::uint64_t(std::max<std::int16_t>(0, ReadAt<std::int16_t>(header, 14, swapped)));
+    offset = std::max(544.0, double(ReadAt<std::int64_t>(header, 168, swapped)));
+  }
+  else
+  {
+    gzclose(file);
+    return std::nullopt; // not NIfTI: ITK's own header check reports it
+  }
+  const std::uint64_t dataStart = std::uint64_t(offset);
+  size.Expected = dataStart + voxels * bitsPerVoxel / 8;
+  // Floating-point data: every value is checked (complex types as pairs of reals).
+  const std::size_t realSize = datatype == 16 || datatype == 32 ? 4 : (datatype == 64 || datatype == 1792 ? 8 : 0);
+  const std::uint64_t spatialVoxels = spatial[0] * spatial[1] * spatial[2];
+  unsigned char carry[8];
+  std::size_t carried = 0;
+  std::uint64_t element = 0;
+  const auto check = [&](const unsigned char * bytes)
+  {
+    const double value = realSize == 4 ? double(ReadAt<float>(bytes, 0, swapped)) : ReadAt<double>(bytes, 0, swapped);
+    if (!std::isfinite(value) && size.NonFinite++ == 0)
+    {
+      // Complex values count twice per voxel; vector components are NIfTI's slowest dimension.
+      const std::uint64_t voxel = (datatype == 32 || datatype == 1792 ? element / 2 : element) % spatialVoxels;
+      size.FirstNonFinite = { voxel % spatial[0],
+                              (voxel / spatial[0]) % spatial[1],
+                              voxel / (spatial[0] * spatial[1]) };
+    }
+    ++element;
+  };
+  // The bytes of the stream from `position` on: those of the data are checked value by value.
+  const auto consume = [&](const unsigned char * bytes, std::uint64_t count, std::uint64_t position)
+  {
+    if (realSize == 0 || position + count <= dataStart)
+    {
+      return;
+    }
+    std::uint64_t at = position < dataStart ? dataStart - position : 0;
+    const std::uint64_t stop = std::min(count, size.Expected > position ? size.Expected - position : 0);
+    while (at < stop)
+    {
+      if (carried > 0 || stop - at < realSize)
+      {
+        carry[carried++] = bytes[at++];
+        if (carried == realSize)
+        {
+          check(carry);
+          carried = 0;
+        }
+        continue;
+      }
+      check(bytes + at);
+      at += realSize;
+    }
+  };
+  size.Present = std::uint64_t(std::max(got, 0));
+  consume(header, size.Present, 0);
+  std::vector<unsigned char> buffer(1u << 20);
+  while (size.Present < size.Expected)
+  {
+    const int read = gzread(file, buffer.data(), unsigned(buffer.size()));
+    if (read <= 0)
+    {
+      break; // end of the data, or a damaged stream (a truncated .gz ends here too)
+    }
+    consume(buffer.data(), std::uint64_t(read), size.Present);
+    size.Present += std::uint64_t(read);
+  }
+  gzclose(file);
+  return size;
+}
+} // namespace
+
+void
+CheckImageDataComplete(const std::string & path, const std::string & option)
+{
+  // ITK's NIfTI reader fills the voxels a truncated file lacks with 0 and reports success.
+  const auto size = MeasureNIfTI(path);
+  if (size && size->Present < size->Expected)
+  {
+    throw InputError(option + " '" + path + "': the file holds " + std::to_string(size->Present) + " of the " +
+                     std::to_string(size->Expected) + " bytes its NIfTI header declares (truncated or damaged)");
+  }
+  // ...and the reader under ITK's NIfTI IO turns NaN and infinite values into 0 without a word.
+  if (size && size->NonFinite > 0)
+  {
+    const auto & v = size->FirstNonFinite;
+    throw InputError(option + " '" + path + "': voxel [" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " +
+                     std::to_string(v[2]) + "] holds a NaN or infinite value (" + std::to_string(size->NonFinite) +
+                     " values in all; a field or image must be finite everywhere)");
+  }
+}
+
 itk::ImageIOBase::Pointer
 ReadImageHeader(const std::string & path, const std::string & option)
 {
+  if (std::filesystem::is_directory(path))
+  {
+    throw InputError(option + " '" + path + "': is a folder, not an image file");
+  }
   if (!std::filesystem::is_regular_file(path))
   {
     throw InputError(option + " '" + path + "': no such file");
@@ -107,34 +305,6 @@ RunReportingErrors(const std::string & command, std::ostream & err, const std::f
     err << "foldfree " << command << ": " << error.what() << "\n";
   }
   return ExitFailure;
-}
-
-void
-CheckDistinctPaths(const std::vector<std::string> & inputs, const std::vector<std::string> & outputs)
-{
-  const auto same = [](const std::string & a, const std::string & b)
-  { return std::filesystem::weakly_canonical(a) == std::filesystem::weakly_canonical(b); };
-  for (std::size_t i = 0; i < outputs.size(); ++i)
-  {
-    if (outputs[i].empty())
-    {
-      continue;
-    }
-    for (const std::string & input : inputs)
-    {
-      if (!input.empty() && same(input, outputs[i]))
-      {
-        throw InputError("output '" + outputs[i] + "' is also an input; choose another output path");
-      }
-    }
-    for (std::size_t j = i + 1; j < outputs.size(); ++j)
-    {
-      if (!outputs[j].empty() && same(outputs[i], outputs[j]))
-      {
-        throw InputError("'" + outputs[i] + "' is given for two outputs");
-      }
-    }
-  }
 }
 
 void

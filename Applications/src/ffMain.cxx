@@ -1,6 +1,7 @@
 // The foldfree command: only the dispatch table. Each subcommand is a function in its own source file.
 #include "ffCommand.h"
 #include "ffDemoCommand.h"
+#include "ffTemporaryFiles.h"
 #include "ffVersion.h"
 #ifdef FOLDFREE_HAS_REGISTRATION
 #  include "ffJacobianCommand.h"
@@ -91,6 +92,8 @@ PrintUsage(std::ostream & out)
 int
 main(int argc, char * argv[])
 {
+  // An interrupted run removes its temporary outputs (a destructor does not run on a signal).
+  foldfree::RemoveTemporaryFilesOnSignal();
   if (argc < 2)
   {
     PrintUsage(std::cerr);

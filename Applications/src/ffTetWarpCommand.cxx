@@ -56,6 +56,7 @@ struct TetWarpSettings
   double SafetyFactor{ 0.9 };
   unsigned int MaximumIterations{ 100 };
   bool NoReroute{ false };
+  bool PairByOrder{ false };
   double RadiusEdgeRatio{ 1.5 };
   double MaximumVolume{ 0.0 };
   double MinimumDihedralAngle{ 0.0 };
@@ -197,9 +198,13 @@ RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & 
   const auto start = Clock::now();
   StagedOutputs staged;
   const auto readStart = Clock::now();
-  const LandmarkPairs landmarks = settings.Landmarks.empty()
-                                    ? ReadLandmarkPairs(settings.SourceLandmarks, settings.TargetLandmarks)
-                                    : ReadLandmarkPairs(settings.Landmarks);
+  const LandmarkPairs landmarks =
+    settings.Landmarks.empty()
+      ? ReadLandmarkPairs(settings.SourceLandmarks,
+                          settings.TargetLandmarks,
+                          nullptr,
+                          settings.PairByOrder ? LandmarkPairing::ByOrder : LandmarkPairing::Automatic)
+      : ReadLandmarkPairs(settings.Landmarks);
   InputMesh input = ReadInputMesh(settings, out);
   const double readSeconds = SecondsSince(readStart) - input.TetGen.Seconds;
   const TetrahedralMesh & mesh = input.Mesh;
@@ -483,11 +488,20 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
   auto * sourceLandmarks = app.add_option("--source-landmarks",
                                           settings.SourceLandmarks,
                                           "Source points: Slicer .fcsv/.mrk.json, CSV with header x,y,z, elastix .pts");
-  auto * targetLandmarks = app.add_option(
-    "--target-landmarks", settings.TargetLandmarks, "Their targets (same formats; same order, or matched by label)");
+  auto * targetLandmarks =
+    app.add_option("--target-landmarks",
+                   settings.TargetLandmarks,
+                   "Their targets (same formats; paired by label or order, see --pair-by-order)");
   pairs->excludes(sourceLandmarks)->excludes(targetLandmarks);
   sourceLandmarks->needs(targetLandmarks);
   targetLandmarks->needs(sourceLandmarks);
+  app
+    .add_flag("--pair-by-order",
+              settings.PairByOrder,
+              "Pair the source and target landmarks by their order in the files, whatever their labels (default: by "
+              "label when both files label every point with the same unique labels, by order when they share no "
+              "label; labels that match only in part are an error naming them)")
+    ->needs(sourceLandmarks);
   app
     .add_option("-o,--output",
                 settings.Output,
@@ -502,11 +516,16 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
   app.add_option("-r,--report", settings.Report, "JSON report: mesh, iterations, residuals, volume ratios, timings");
   app.add_option("-k,--kernel", settings.Kernel, "tps, biharmonic, gaussian:SIGMA or wendland:RADIUS")
     ->capture_default_str();
-  app.add_option(
-    "--tolerance", settings.Tolerance, "Landmark tolerance, mesh units (default 1e-3 of the mean edge length)");
+  app
+    .add_option(
+      "--tolerance", settings.Tolerance, "Landmark tolerance, mesh units (default 1e-3 of the mean edge length)")
+    ->check(CLI::PositiveNumber);
   app.add_option("--safety-factor", settings.SafetyFactor, "s in delta = min(1, s * bound) (Eq. 4.15), in (0, 1)")
+    ->check(CLI::Range(1e-6, 0.999999))
     ->capture_default_str();
-  app.add_option("--max-iterations", settings.MaximumIterations, "Iteration limit")->capture_default_str();
+  app.add_option("--max-iterations", settings.MaximumIterations, "Iteration limit")
+    ->check(CLI::Range(1u, 100000u))
+    ->capture_default_str();
   app.add_flag("--no-reroute", settings.NoReroute, "Do not reroute crossing landmark paths (may stop short)");
   app
     .add_option("--radius-edge-ratio",
@@ -520,6 +539,7 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
                 "small motion of their corners inverts")
     ->capture_default_str();
   app.add_option("--max-volume", settings.MaximumVolume, "TetGen -a: maximum tetrahedron volume, 0 for none")
+    ->check(CLI::NonNegativeNumber)
     ->capture_default_str();
   app
     .add_option("--domain",

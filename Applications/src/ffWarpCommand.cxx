@@ -40,6 +40,12 @@ namespace foldfree
 {
 namespace
 {
+LandmarkPairing
+PairingOf(const WarpSettings & settings)
+{
+  return settings.PairByOrder ? LandmarkPairing::ByOrder : LandmarkPairing::Automatic;
+}
+
 
 using Clock = std::chrono::steady_clock;
 
@@ -407,12 +413,19 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     "(point or index; index refers to the reference grid)");
   auto * movingLandmarks = app.add_option("--moving-landmarks",
                                           settings.MovingLandmarks,
-                                          "Where each fixed landmark must map to, in the moving image (same formats, "
-                                          "same order; matched by label when both files label every point; .pts "
-                                          "index refers to the moving image)");
+                                          "Where each fixed landmark must map to, in the moving image (same formats; "
+                                          "paired by label or order, see --pair-by-order; .pts index refers to the "
+                                          "moving image)");
   pairs->excludes(fixedLandmarks)->excludes(movingLandmarks);
   fixedLandmarks->needs(movingLandmarks);
   movingLandmarks->needs(fixedLandmarks);
+  app
+    .add_flag("--pair-by-order",
+              settings.PairByOrder,
+              "Pair the fixed and moving landmarks by their order in the files, whatever their labels (default: by "
+              "label when both files label every point with the same unique labels, by order when they share no "
+              "label; labels that match only in part are an error naming them)")
+    ->needs(fixedLandmarks);
   app
     .add_option("-o,--output",
                 settings.Output,
@@ -537,13 +550,14 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
         CheckSnapshotFolder(settings.Snapshots, settings.Force);
       }
 #endif
-      CheckDistinctPaths({ settings.Moving, settings.Reference },
-                         { settings.Output,
-                           settings.DisplacementField,
-                           settings.InverseDisplacementField,
-                           settings.Jacobian,
-                           settings.Transform,
-                           settings.Report });
+      CheckDistinctPaths(
+        { settings.Moving, settings.Reference, settings.Landmarks, settings.FixedLandmarks, settings.MovingLandmarks },
+        { settings.Output,
+          settings.DisplacementField,
+          settings.InverseDisplacementField,
+          settings.Jacobian,
+          settings.Transform,
+          settings.Report });
 
       const bool sparse = LowerCaseExtension(settings.Moving) == ".vdb";
       if (!settings.Grid.empty() && !sparse)
@@ -584,9 +598,10 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
       if (sparse)
       {
         CheckSparseWarpSettings(settings);
-        const LandmarkPairs landmarks = settings.Landmarks.empty()
-                                          ? ReadLandmarkPairs(settings.FixedLandmarks, settings.MovingLandmarks)
-                                          : ReadLandmarkPairs(settings.Landmarks);
+        const LandmarkPairs landmarks =
+          settings.Landmarks.empty()
+            ? ReadLandmarkPairs(settings.FixedLandmarks, settings.MovingLandmarks, nullptr, PairingOf(settings))
+            : ReadLandmarkPairs(settings.Landmarks);
         return RunSparseWarp(settings, landmarks, options, out, err);
       }
 #endif
@@ -616,10 +631,12 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
         throw InputError("--reference '" + settings.Reference + "' is " + std::to_string(reference.Dimension) +
                          "-D but --moving '" + settings.Moving + "' is " + std::to_string(moving.Dimension) + "-D");
       }
-      const LandmarkPairs landmarks =
-        settings.Landmarks.empty()
-          ? ReadLandmarkPairs(settings.FixedLandmarks, settings.MovingLandmarks, &reference.Geometry, &moving.Geometry)
-          : ReadLandmarkPairs(settings.Landmarks);
+      const LandmarkPairs landmarks = settings.Landmarks.empty() ? ReadLandmarkPairs(settings.FixedLandmarks,
+                                                                                     settings.MovingLandmarks,
+                                                                                     &reference.Geometry,
+                                                                                     &moving.Geometry,
+                                                                                     PairingOf(settings))
+                                                                 : ReadLandmarkPairs(settings.Landmarks);
       if (moving.Dimension == 2)
       {
         return RunWarp<2>(settings, landmarks, options, moving, out, err);

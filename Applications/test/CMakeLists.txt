@@ -1,5 +1,5 @@
 foldfree_add_gtest_driver(Applications
-  SOURCES ffDemoCommandGTest.cxx
+  SOURCES ffDemoCommandGTest.cxx ffStagedOutputsGTest.cxx
   LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 if(FOLDFREE_MODULE_Registration)
   # The image subcommands in-process: outputs, reports, and every bad-input case of DESIGN.md.

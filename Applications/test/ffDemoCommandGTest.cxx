@@ -110,6 +110,34 @@ TEST(DemoCommand, UsageErrorsExitWithTwo)
   EXPECT_NE(run.Err.find("no-such-file.csv"), std::string::npos) << run.Err;
 }
 
+// CLI11 reads "nan" and "inf" as numbers and its range checks let NaN through: every number option refuses them.
+TEST(DemoCommand, NonFiniteNumbersAreUsageErrors)
+{
+  for (const char * option : { "--tolerance", "--safety-factor", "--margin" })
+  {
+    for (const char * value : { "nan", "NaN", "inf", "-inf" })
+    {
+      const CommandRun run = RunDemo({ option, value });
+      EXPECT_EQ(run.Code, foldfree::ExitUsage) << option << " " << value << ": " << run.Err;
+      EXPECT_NE(run.Err.find(option), std::string::npos) << run.Err;
+    }
+  }
+  const CommandRun run = RunDemo({ "--tolerance", "nan" });
+  EXPECT_NE(run.Err.find("finite"), std::string::npos) << run.Err;
+}
+
+// A tolerance at least as long as a rerouted leg (the bundled swap's legs are about 14 long) used to make the solve
+// plan legs forever without a step, ignoring --max-iterations.
+TEST(DemoCommand, ToleranceLongerThanARerouteLegEnds)
+{
+  for (const char * tolerance : { "15", "20", "100", "1e9" })
+  {
+    const CommandRun run = RunDemo({ "--tolerance", tolerance, "--max-iterations", "30", "-q" });
+    EXPECT_EQ(run.Code, 0) << tolerance << ": " << run.Err;
+    EXPECT_NE(run.Out.find("converged after"), std::string::npos) << tolerance << ": " << run.Out;
+  }
+}
+
 TEST(DemoCommand, BadLandmarkFileFailsNamingFileAndLine)
 {
   const auto directory = foldfree::testing::TestOutputDirectory("DemoCommand.BadFile");

@@ -19,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace
@@ -495,6 +496,50 @@ TEST_F(JacobianCommand, BadInputFailsNamingTheFileWithoutOutputs)
     RunJacobian({ "--field", Path("field.mha"), "--report", Path("existing.json"), "-f", "-q" });
   EXPECT_EQ(forced.Code, foldfree::ExitSuccess) << forced.Err;
   EXPECT_EQ(ReadJson(Path("existing.json")).at("voxels").get<int>(), 125);
+}
+
+// ITK's NIfTI reader fills what a truncated file lacks with 0 and succeeds, and a NaN field was measured as the
+// identity: both are refused naming the file (and the voxel), as is a folder given as the field.
+TEST_F(JacobianCommand, TruncatedNiftiNonFiniteFieldsAndFoldersAreRefused)
+{
+  const auto field = AffineField<float, 3>(AffineMatrix(), Eigen::Vector3d::Zero(), 16);
+  Write(field.GetPointer(), Path("whole.nii"));
+  Write(field.GetPointer(), Path("whole.nii.gz"));
+  const auto keep = [this](const std::string & from, const std::string & to, double fraction)
+  {
+    const std::string bytes = foldfree::testing::ReadText(Path(from));
+    std::ofstream file(Path(to), std::ios::binary);
+    file << bytes.substr(0, std::size_t(fraction * double(bytes.size())));
+  };
+  keep("whole.nii", "cut.nii", 0.6);
+  keep("whole.nii.gz", "cut.nii.gz", 0.6);
+  auto poisoned = AffineField<float, 3>(AffineMatrix(), Eigen::Vector3d::Zero(), 16);
+  itk::Vector<float, 3> nan;
+  nan.Fill(std::numeric_limits<float>::quiet_NaN());
+  poisoned->SetPixel({ { 3, 4, 5 } }, nan);
+  Write(poisoned.GetPointer(), Path("nan.nii.gz"));
+  Write(poisoned.GetPointer(), Path("nan.mha"));
+  fs::create_directory(Path("folder.nii.gz"));
+  for (const char * name : { "whole.nii", "whole.nii.gz" })
+  {
+    const CommandRun run = RunJacobian({ "--field", Path(name), "--quiet" });
+    EXPECT_EQ(run.Code, foldfree::ExitSuccess) << name << ": " << run.Err;
+  }
+  const auto before = Files();
+  for (const auto & [name, what] :
+       std::vector<std::pair<std::string, std::string>>{ { "cut.nii", "bytes its NIfTI header declares" },
+                                                         { "cut.nii.gz", "bytes its NIfTI header declares" },
+                                                         { "nan.nii.gz", "voxel [3, 4, 5]" },
+                                                         { "nan.mha", "voxel [3, 4, 5]" },
+                                                         { "folder.nii.gz", "is a folder" } })
+  {
+    const CommandRun run = RunJacobian({ "--field", Path(name), "--report", Path("report.json"), "--quiet" });
+    EXPECT_EQ(run.Code, foldfree::ExitFailure) << name << ": " << run.Out << run.Err;
+    EXPECT_NE(run.Err.find(Path(name)), std::string::npos) << run.Err;
+    EXPECT_NE(run.Err.find(what), std::string::npos) << "expected '" << what << "' in\n" << run.Err;
+    EXPECT_EQ(run.Err.find("no such file"), std::string::npos) << run.Err;
+    EXPECT_EQ(Files(), before) << run.Err;
+  }
 }
 
 TEST(JacobianCommandHelp, ExplainsEveryOptionAndTheConvention)

@@ -401,6 +401,27 @@ TEST_F(TetWarpBadInput, TheCubeItselfWorks)
   EXPECT_LT(mesh.Vertices.rowwise().norm().minCoeff(&corner), 1e-6);
 }
 
+// Out-of-range and non-finite numbers are usage errors naming the option (a negative tolerance used to fall back to
+// the default silently, and NaN passed every range check).
+TEST_F(TetWarpBadInput, OutOfRangeAndNonFiniteNumbersAreRefused)
+{
+  for (const std::vector<std::string> & extra : std::vector<std::vector<std::string>>{ { "--tolerance", "-1" },
+                                                                                       { "--tolerance", "0" },
+                                                                                       { "--tolerance", "nan" },
+                                                                                       { "--tolerance", "inf" },
+                                                                                       { "--safety-factor", "nan" },
+                                                                                       { "--safety-factor", "1.5" },
+                                                                                       { "--max-iterations", "0" },
+                                                                                       { "--max-volume", "-1" },
+                                                                                       { "--max-volume", "nan" } })
+  {
+    const CommandRun run = RunTetWarp(Args("cube.off", "pairs.csv", extra));
+    EXPECT_EQ(run.Code, foldfree::ExitUsage) << extra[0] << " " << extra[1] << ": " << run.Err;
+    EXPECT_NE(run.Err.find(extra[0]), std::string::npos) << run.Err;
+    EXPECT_TRUE(NoEntries(m_Directory, { "cube.off", "pairs.csv" }));
+  }
+}
+
 TEST_F(TetWarpBadInput, MissingMeshFile)
 {
   const CommandRun run = RunTetWarp(Args("absent.off", "pairs.csv"));
@@ -566,6 +587,7 @@ TEST_F(TetWarpBadInput, UsageErrorsAndHelp)
                                "--safety-factor",
                                "--max-iterations",
                                "--no-reroute",
+                               "--pair-by-order",
                                "--radius-edge-ratio",
                                "--max-volume",
                                "--domain",

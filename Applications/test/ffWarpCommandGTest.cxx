@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 using ImageType = itk::Image<unsigned char, 3>;
 
 using foldfree::testing::CommandRun;
+using foldfree::testing::FilesIn;
 
 CommandRun
 RunWarp(const std::vector<std::string> & args)
@@ -71,18 +72,6 @@ WriteSwapLandmarks(const fs::path & directory)
     fixed << "F_" << k << "," << fixedRows[k] << ",0,0,0,1,1,1,0,L" << k << ",,\n";
     moving << "F_" << k << "," << movingRows[k] << ",0,0,0,1,1,1,0,L" << k << ",,\n";
   }
-}
-
-std::vector<std::string>
-FilesIn(const fs::path & directory)
-{
-  std::vector<std::string> names;
-  for (const auto & entry : fs::directory_iterator(directory))
-  {
-    names.push_back(entry.path().filename().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 int
@@ -230,6 +219,7 @@ TEST(WarpCommand, HelpDocumentsEveryOption)
                                "--safety-factor",
                                "--max-iterations",
                                "--no-reroute",
+                               "--pair-by-order",
                                "--digital-diffeomorphism",
                                "--max-distortion",
                                "--no-certificate",
@@ -297,6 +287,10 @@ TEST(WarpCommand, BadInputFailsWithAMessageAndNoOutput)
                                   "# CoordinateSystem = RAS\n# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,"
                                   "associatedNodeID\nF_0,-6,0,0,0,0,0,1,1,1,0,L0,,\n");
   const std::string notAnImage = write("notanimage.nii.gz", "this is not a NIfTI file");
+  // moving.fcsv with the label of its second point renamed.
+  std::string renamedText = foldfree::testing::ReadText(path("moving.fcsv"));
+  renamedText.replace(renamedText.find(",L1,"), 4, ",X1,");
+  const std::string renamed = write("renamed.fcsv", renamedText);
   const std::string output = path("out.nii.gz");
 
   struct BadCase
@@ -325,6 +319,25 @@ TEST(WarpCommand, BadInputFailsWithAMessageAndNoOutput)
       { "--moving", moving, "--landmarks", outside, "--output", path("no/such/folder/out.nii.gz") },
       "does not exist" },
     { "output is the input", { "--moving", moving, "--landmarks", outside, "--output", moving, "--force" }, "input" },
+    { "report is the landmark file",
+      { "--moving", moving, "--landmarks", outside, "--output", output, "--report", outside, "--force" },
+      "is also an input" },
+    { "report is the moving landmark file",
+      { "--moving",
+        moving,
+        "--fixed-landmarks",
+        path("fixed.fcsv"),
+        "--moving-landmarks",
+        path("moving.fcsv"),
+        "--output",
+        output,
+        "--report",
+        path("moving.fcsv"),
+        "--force" },
+      "is also an input" },
+    { "one label renamed",
+      { "--moving", moving, "--fixed-landmarks", path("fixed.fcsv"), "--moving-landmarks", renamed },
+      "'L1' only in" },
   };
   for (const BadCase & bad : cases)
   {
@@ -347,7 +360,30 @@ TEST(WarpCommand, BadInputFailsWithAMessageAndNoOutput)
   const CommandRun both = RunWarp(
     { "--moving", moving, "--output", output, "--landmarks", coincident, "--fixed-landmarks", path("fixed.fcsv") });
   EXPECT_EQ(both.Code, foldfree::ExitUsage) << both.Err;
+  for (const char * value : { "nan", "inf" })
+  {
+    const CommandRun nonFinite =
+      RunWarp({ "--moving", moving, "--output", output, "--landmarks", outside, "--tolerance", value });
+    EXPECT_EQ(nonFinite.Code, foldfree::ExitUsage) << nonFinite.Err;
+    EXPECT_NE(nonFinite.Err.find("--tolerance"), std::string::npos) << nonFinite.Err;
+  }
   EXPECT_FALSE(fs::exists(output));
+
+  // The renamed label pairs by order when asked to (and then warps).
+  const CommandRun byOrder = RunWarp({ "--moving",
+                                       moving,
+                                       "--fixed-landmarks",
+                                       path("fixed.fcsv"),
+                                       "--moving-landmarks",
+                                       renamed,
+                                       "--pair-by-order",
+                                       "--kernel",
+                                       "gaussian:20",
+                                       "--output",
+                                       output,
+                                       "--quiet" });
+  EXPECT_EQ(byOrder.Code, foldfree::ExitSuccess) << byOrder.Err;
+  EXPECT_TRUE(fs::exists(output));
 }
 
 // A 2-D image: ITK's brain slice (a palette PNG from insighttoolkit5-examples, warped as its luminance) with a

@@ -5,6 +5,7 @@ add_library(FoldFreeCore
   src/ffFoldoverFreeDeformationOptions.cxx
   src/ffLandmarkPairTable.cxx
   src/ffAtomicOutputFile.cxx
+  src/ffTemporaryFiles.cxx
   src/ffDigitalDiffeomorphism.cxx
   src/ffCoreInstantiation2D.cxx
   src/ffCoreInstantiation3D.cxx)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace foldfree::testing
 {
@@ -29,6 +31,20 @@ TestOutputDirectory(const std::string & name)
   std::filesystem::remove_all(directory);
   std::filesystem::create_directories(directory);
   return directory;
+}
+
+/** The names of the entries of `folder`, sorted: a test compares them before and after a run to prove it left
+ * nothing behind. */
+inline std::vector<std::string>
+FilesIn(const std::filesystem::path & folder)
+{
+  std::vector<std::string> names;
+  for (const auto & entry : std::filesystem::directory_iterator(folder))
+  {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 /** A suite-wide output folder name unique to this test process. CTest runs every discovered test in its own

@@ -124,6 +124,7 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
                   !detail::AllInside<VDimension>(*certificate, source);
   }
   unsigned int shortSteps = 0;
+  unsigned int legsPlanned = 0;
   StepEvaluation<VDimension> evaluation;
   const bool limited = static_cast<bool>(options.StepLimiter);
 
@@ -138,9 +139,17 @@ FoldoverFreeDeformation<VDimension>::Solve(PointMatrixType samples,
         result.StopReason = "every constraint point is within tolerance of its target";
         break;
       }
-      // A leg through waypoints is done: plan the next one from here.
+      // A leg through waypoints is done: plan the next one from here. A tolerance as long as the new leg would
+      // finish it without a step and plan again forever, so such a leg (and any re-plan beyond the iteration limit)
+      // goes straight to the targets: every later pass through here follows a counted step.
       plan = PlanWaypoints<VDimension>(constraints, target, crossingFraction);
       everRerouted.insert(plan.Pairs.begin(), plan.Pairs.end());
+      if (++legsPlanned > options.MaximumIterations ||
+          detail::MaximumDistance<VDimension>(plan.Targets, constraints) < options.Tolerance)
+      {
+        plan.Pairs.clear();
+        plan.Targets = target;
+      }
       continue;
     }
     if (result.Iterations.size() >= options.MaximumIterations)

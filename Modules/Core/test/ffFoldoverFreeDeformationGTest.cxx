@@ -316,6 +316,24 @@ TEST(FoldoverFreeDeformation, ReportsIterationLimitHonestly)
   EXPECT_NEAR(result.Residual, (result.ConstraintPositions - landmarks.Target).rowwise().norm().maxCoeff(), 1e-12);
 }
 
+// A tolerance at least as long as a rerouted leg (the swapped pair's legs are about 14 long here) used to finish the
+// leg without a step, plan the next one, and loop forever without counting an iteration.
+TEST(FoldoverFreeDeformation, EndsWhenTheToleranceIsLongerThanARerouteLeg)
+{
+  const auto landmarks = foldfree::testing::SwapCase<3>();
+  const PointMatrix<3> grid = foldfree::testing::RegularGrid<3>(-50.0, 50.0, 11);
+  for (const double tolerance : { 10.0, 14.0, 15.0, 20.0, 25.0, 40.0, 1e6 })
+  {
+    FoldoverFreeDeformationOptions options;
+    options.Tolerance = tolerance;
+    options.MaximumIterations = 20;
+    const auto result = foldfree::DeformFoldoverFree<3>(grid, landmarks.Source, landmarks.Target, options);
+    EXPECT_TRUE(result.Converged) << tolerance << ": " << result.StopReason;
+    EXPECT_LE(result.Iterations.size(), 20u) << tolerance;
+    EXPECT_LT((result.ConstraintPositions - landmarks.Target).rowwise().norm().maxCoeff(), tolerance) << tolerance;
+  }
+}
+
 TEST(FoldoverFreeDeformation, RejectsInvalidInput)
 {
   const auto landmarks = foldfree::testing::SwapCase<3>();

@@ -97,16 +97,27 @@ WriteLandmarkSet(const std::string & path,
 LandmarkPairs
 ReadLandmarkPairs(const std::string & pairsPath);
 
+/** How ReadLandmarkPairs pairs the points of two files. */
+enum class LandmarkPairing
+{
+  /** By label when every point of both files has a label, the labels are unique in each file and both files hold the
+   * same labels (in any order); by order when the files share no label (Slicer's F-1, F-2 ... against M-1, M-2 ...),
+   * a point has no label, or a label repeats. Labels that pair only in part are an InputError naming them. */
+  Automatic,
+  /** By order, whatever the labels (the command line's --pair-by-order). */
+  ByOrder
+};
+
 /** Reads fixed and moving landmarks from two single-set files, of any formats ReadLandmarkSet reads (they may
- * differ); `geometry` applies to `.pts` index points in either file. Points pair up by order, except when every
- * point of both files has a label, the labels are unique in each file and both files hold the same labels in a
- * different order: then moving points are reordered to pair up by label (Slicer users often place the same
- * named landmarks in a different order). Labels are the fixed file's, or the moving file's where those are "".
- * Throws InputError as ReadLandmarkSet does, and when the counts differ (naming both files and both counts). */
+ * differ); `geometry` applies to `.pts` index points in either file. Points pair up as `pairing` says. Labels are the
+ * fixed file's, or the moving file's where those are "". Throws InputError as ReadLandmarkSet does, when the counts
+ * differ (naming both files and both counts), and when the labels match in part (naming the labels only in either
+ * file). */
 LandmarkPairs
 ReadLandmarkPairs(const std::string & fixedPath,
                   const std::string & movingPath,
-                  const ImageGeometry * geometry = nullptr);
+                  const ImageGeometry * geometry = nullptr,
+                  LandmarkPairing pairing = LandmarkPairing::Automatic);
 
 /** As above, with a geometry per file: `.pts` index points of the fixed file refer to the fixed (reference) grid,
  * those of the moving file to the moving image's grid. */
@@ -114,6 +125,7 @@ LandmarkPairs
 ReadLandmarkPairs(const std::string & fixedPath,
                   const std::string & movingPath,
                   const ImageGeometry * fixedGeometry,
-                  const ImageGeometry * movingGeometry);
+                  const ImageGeometry * movingGeometry,
+                  LandmarkPairing pairing = LandmarkPairing::Automatic);
 
 } // namespace foldfree

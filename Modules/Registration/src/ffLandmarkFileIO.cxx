@@ -556,8 +556,8 @@ ReadPointCsv(const std::string & path, const std::string & text)
     const bool pairs = seen.count("fixed_x") > 0;
     FailAt(path,
            headerLine,
-           pairs ? "this is a landmark pair table (fixed_x, ...), not a single point set: read it with "
-                   "ReadLandmarkPairs(path)"
+           pairs ? "this is a landmark pair table (fixed_x, ..., moving_x, ...), not a single point set: give it "
+                   "as the pair table (warp --landmarks, tetwarp --landmarks)"
                  : "the header '" + Trim(lines[i]) + "' has no x and y columns (expected x,y,z and optionally label)");
   }
   std::vector<Eigen::Vector3d> points;
@@ -884,34 +884,75 @@ WriteElastixPts(std::ostream & out, const Eigen::MatrixXd & points, bool pointsA
 /** For fixed row i, the moving row that pairs with it: by label when both files name every point uniquely with the
  * same names in a different order, by order otherwise. */
 std::vector<Eigen::Index>
-MovingRowsForFixed(const std::vector<std::string> & fixedLabels, const std::vector<std::string> & movingLabels)
+MovingRowsForFixed(const std::string & fixedPath,
+                   const std::vector<std::string> & fixedLabels,
+                   const std::string & movingPath,
+                   const std::vector<std::string> & movingLabels,
+                   LandmarkPairing pairing)
 {
   std::vector<Eigen::Index> byOrder(fixedLabels.size());
   std::iota(byOrder.begin(), byOrder.end(), Eigen::Index{ 0 });
   const auto hasEmpty = [](const std::vector<std::string> & labels)
   { return std::any_of(labels.begin(), labels.end(), [](const std::string & label) { return label.empty(); }); };
-  if (fixedLabels.size() != movingLabels.size() || hasEmpty(fixedLabels) || hasEmpty(movingLabels))
+  if (pairing == LandmarkPairing::ByOrder || fixedLabels.size() != movingLabels.size() || hasEmpty(fixedLabels) ||
+      hasEmpty(movingLabels))
   {
     return byOrder;
   }
   std::map<std::string, Eigen::Index> movingRow;
+  std::set<std::string> fixedSet(fixedLabels.begin(), fixedLabels.end());
   for (std::size_t r = 0; r < movingLabels.size(); ++r)
   {
-    if (!movingRow.emplace(movingLabels[r], static_cast<Eigen::Index>(r)).second)
-    {
-      return byOrder;
-    }
+    movingRow.emplace(movingLabels[r], static_cast<Eigen::Index>(r));
   }
-  std::vector<Eigen::Index> byLabel;
-  std::set<std::string> fixedSeen;
+  // Repeated labels cannot pair anything: by order.
+  if (movingRow.size() != movingLabels.size() || fixedSet.size() != fixedLabels.size())
+  {
+    return byOrder;
+  }
+  std::vector<std::string> onlyFixed;
+  std::vector<std::string> onlyMoving;
   for (const std::string & label : fixedLabels)
   {
-    const auto found = movingRow.find(label);
-    if (found == movingRow.end() || !fixedSeen.insert(label).second)
+    if (movingRow.count(label) == 0)
     {
-      return byOrder;
+      onlyFixed.push_back(label);
     }
-    byLabel.push_back(found->second);
+  }
+  for (const std::string & label : movingLabels)
+  {
+    if (fixedSet.count(label) == 0)
+    {
+      onlyMoving.push_back(label);
+    }
+  }
+  // No label in common (Slicer names the points of two markups nodes F-1, F-2, ... and M-1, M-2, ...): by order.
+  if (onlyFixed.size() == fixedLabels.size())
+  {
+    return byOrder;
+  }
+  if (!onlyFixed.empty())
+  {
+    // Some labels pair and some do not: a renamed or mistyped landmark, which pairing by order would silently
+    // attach to another point.
+    const auto list = [](const std::vector<std::string> & labels)
+    {
+      std::string text;
+      for (std::size_t k = 0; k < labels.size() && k < 10; ++k)
+      {
+        text += (k ? ", '" : "'") + labels[k].substr(0, 60) + "'";
+      }
+      return labels.size() > 10 ? text + " and " + std::to_string(labels.size() - 10) + " more" : text;
+    };
+    throw InputError(fixedPath + " and " + movingPath + ": the landmark labels do not match: " + list(onlyFixed) +
+                     " only in " + fixedPath + ", " + list(onlyMoving) + " only in " + movingPath +
+                     " (the other labels pair up); rename them to match, or pair the points by their order with "
+                     "--pair-by-order");
+  }
+  std::vector<Eigen::Index> byLabel;
+  for (const std::string & label : fixedLabels)
+  {
+    byLabel.push_back(movingRow.at(label));
   }
   return byLabel;
 }
@@ -992,16 +1033,20 @@ ReadLandmarkPairs(const std::string & pairsPath)
 }
 
 LandmarkPairs
-ReadLandmarkPairs(const std::string & fixedPath, const std::string & movingPath, const ImageGeometry * geometry)
+ReadLandmarkPairs(const std::string & fixedPath,
+                  const std::string & movingPath,
+                  const ImageGeometry * geometry,
+                  LandmarkPairing pairing)
 {
-  return ReadLandmarkPairs(fixedPath, movingPath, geometry, geometry);
+  return ReadLandmarkPairs(fixedPath, movingPath, geometry, geometry, pairing);
 }
 
 LandmarkPairs
 ReadLandmarkPairs(const std::string & fixedPath,
                   const std::string & movingPath,
                   const ImageGeometry * fixedGeometry,
-                  const ImageGeometry * movingGeometry)
+                  const ImageGeometry * movingGeometry,
+                  LandmarkPairing pairing)
 {
   const LandmarkSet fixed = ReadLandmarkSet(fixedPath, fixedGeometry);
   const LandmarkSet moving = ReadLandmarkSet(movingPath, movingGeometry);
@@ -1011,7 +1056,8 @@ ReadLandmarkPairs(const std::string & fixedPath,
                      std::to_string(fixed.Points.rows()) + " fixed landmarks but " +
                      std::to_string(moving.Points.rows()) + " moving landmarks");
   }
-  const std::vector<Eigen::Index> movingRows = MovingRowsForFixed(fixed.Labels, moving.Labels);
+  const std::vector<Eigen::Index> movingRows =
+    MovingRowsForFixed(fixedPath, fixed.Labels, movingPath, moving.Labels, pairing);
   LandmarkPairs pairs;
   pairs.Fixed = fixed.Points;
   pairs.Moving.resize(moving.Points.rows(), 3);

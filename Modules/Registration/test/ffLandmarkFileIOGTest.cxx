@@ -2,6 +2,7 @@
 #include "ffInputError.h"
 
 #include "ffInputErrorExpectations.h"
+#include "ffInputErrorMessage.h"
 #include "ffTestingHelpers.h"
 
 #include <gtest/gtest.h>
@@ -363,6 +364,39 @@ TEST(LandmarkFileIOPairs, SameLabelsInAnotherOrderPairByLabel)
     foldfree::ReadLandmarkPairs(fixedPath, partlyPath).Moving, Rows({ { 0, 0, 9 }, { 9, 0, 0 }, { 0, 9, 0 } }), 0.0);
 }
 
+// One renamed label used to pair every point by order silently (a different warp): labels that pair in part are an
+// error naming the odd ones, unless pairing by order is asked for.
+TEST(LandmarkFileIOPairs, LabelsThatMatchInPartAreRefusedNamingThem)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIOPairs.PartialLabels");
+  const std::string fixedPath =
+    WriteFile(directory / "fixed.csv", "x,y,z,label\n1,0,0,nasion\n0,1,0,inion\n0,0,1,vertex\n");
+  const std::string movingPath =
+    WriteFile(directory / "moving.csv", "x,y,z,label\n0,0,3,vertex\n3,0,0,Nasion\n0,3,0,inion\n");
+  const std::string message =
+    foldfree::testing::InputErrorMessage([&] { foldfree::ReadLandmarkPairs(fixedPath, movingPath); });
+  for (const std::string & expected : { fixedPath,
+                                        movingPath,
+                                        std::string("'nasion' only in"),
+                                        std::string("'Nasion' only in"),
+                                        std::string("--pair-by-order") })
+  {
+    EXPECT_NE(message.find(expected), std::string::npos) << "expected '" << expected << "' in " << message;
+  }
+  const foldfree::LandmarkPairs byOrder =
+    foldfree::ReadLandmarkPairs(fixedPath, movingPath, nullptr, foldfree::LandmarkPairing::ByOrder);
+  ExpectPointsNear(byOrder.Moving, Rows({ { 0, 0, 3 }, { 3, 0, 0 }, { 0, 3, 0 } }), 0.0);
+  // Asked for by order, the same labels in another order pair by order too.
+  const std::string shuffledPath =
+    WriteFile(directory / "shuffled.csv", "x,y,z,label\n0,0,3,vertex\n3,0,0,nasion\n0,3,0,inion\n");
+  ExpectPointsNear(
+    foldfree::ReadLandmarkPairs(fixedPath, shuffledPath).Moving, Rows({ { 3, 0, 0 }, { 0, 3, 0 }, { 0, 0, 3 } }), 0.0);
+  ExpectPointsNear(
+    foldfree::ReadLandmarkPairs(fixedPath, shuffledPath, nullptr, foldfree::LandmarkPairing::ByOrder).Moving,
+    Rows({ { 0, 0, 3 }, { 3, 0, 0 }, { 0, 3, 0 } }),
+    0.0);
+}
+
 TEST(LandmarkFileIOPairs, CountMismatchNamesBothFilesAndCounts)
 {
   const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIOPairs.Count");
@@ -474,7 +508,7 @@ TEST(LandmarkFileIOBadInput, CsvHeader)
   ExpectReadError(WriteFile(directory / "twice.csv", "x,y,x\n1,2,3\n"), { "line 1", "twice" });
   ExpectReadError(
     WriteFile(directory / "pairs.csv", "fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z\n1,2,3,4,5,6\n"),
-    { "ReadLandmarkPairs" });
+    { "a landmark pair table", "--landmarks" });
   ExpectReadError(WriteFile(directory / "columns.fcsv", "# columns = id,x,y,label\n1,2,3,a\n"), { "line 1", "'z'" });
 }
 

@@ -14,9 +14,12 @@ IsTetrahedralMeshFile(const std::string & path);
 
 /** Reads a tetrahedral mesh: `.vtu` (VTK XML UnstructuredGrid; every cell must be a VTK_TETRA; an integer cell
  * array `Region` or `tetgen_region` becomes Regions) or TetGen `.node` with the `.ele` of the same name (read by
- * tetgenio; the first tetrahedron attribute becomes Regions). The mesh is validated (ValidateTetrahedralMesh).
- * Throws InputError with a message beginning with the file at fault: missing or unreadable file, no points, a cell
- * that is not a tetrahedron (naming its index and type), second-order .ele, invalid mesh. */
+ * FoldFree's own parser, which checks every count, index and number before anything is allocated; the first
+ * tetrahedron attribute becomes Regions). The mesh is validated (ValidateTetrahedralMesh).
+ * Throws InputError with a message beginning with the file at fault (and for .node/.ele the 1-based line and field):
+ * missing or unreadable file, no points, a declared count larger than the file, a node index out of range, a
+ * coordinate that is not a finite number, a cell that is not a tetrahedron (naming its index and type), second-order
+ * .ele, invalid mesh. */
 TetrahedralMesh
 ReadTetrahedralMesh(const std::string & path);
 

@@ -3,7 +3,6 @@
 #include "ffFileExtension.h"
 #include "ffInputError.h"
 
-#include <tetgen.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -18,10 +17,9 @@
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cctype>
 #include <cmath>
@@ -98,41 +96,124 @@ ReadVTU(const std::string & path)
   return mesh;
 }
 
-// tetgenio's loaders print "Opening <file>." on standard output, which belongs to the caller (a command may write
-// its results there); this keeps file descriptor 1 on /dev/null while they run.
-class SilencedStandardOutput
+// The lines of a TetGen .node or .ele file that hold data: '#' starts a comment, blank lines are skipped, and each
+// keeps its 1-based line number for the messages. TetGen's own loaders are not used: they trust the declared counts
+// and indices (a count of 2e9 or a truncated file aborts the process inside them).
+struct TetGenLine
 {
-public:
-  SilencedStandardOutput()
-  {
-    std::fflush(stdout);
-    m_Saved = dup(STDOUT_FILENO);
-    const int null = open("/dev/null", O_WRONLY);
-    if (m_Saved >= 0 && null >= 0)
-    {
-      dup2(null, STDOUT_FILENO);
-    }
-    if (null >= 0)
-    {
-      close(null);
-    }
-  }
-  ~SilencedStandardOutput()
-  {
-    std::fflush(stdout);
-    if (m_Saved >= 0)
-    {
-      dup2(m_Saved, STDOUT_FILENO);
-      close(m_Saved);
-    }
-  }
-  SilencedStandardOutput(const SilencedStandardOutput &) = delete;
-  SilencedStandardOutput &
-  operator=(const SilencedStandardOutput &) = delete;
-
-private:
-  int m_Saved{ -1 };
+  std::size_t Number{ 0 };
+  std::vector<std::string> Fields;
 };
+
+std::vector<TetGenLine>
+ReadTetGenLines(const std::string & path)
+{
+  CheckReadable(path);
+  std::ifstream file(path, std::ios::binary);
+  std::vector<TetGenLine> lines;
+  std::string text;
+  std::size_t number = 0;
+  while (std::getline(file, text))
+  {
+    ++number;
+    const std::size_t comment = text.find('#');
+    if (comment != std::string::npos)
+    {
+      text.erase(comment);
+    }
+    TetGenLine line;
+    line.Number = number;
+    std::size_t position = 0;
+    while (position < text.size())
+    {
+      while (position < text.size() &&
+             (std::isspace(static_cast<unsigned char>(text[position])) || text[position] == ','))
+      {
+        ++position;
+      }
+      const std::size_t first = position;
+      while (position < text.size() && !std::isspace(static_cast<unsigned char>(text[position])) &&
+             text[position] != ',')
+      {
+        ++position;
+      }
+      if (position > first)
+      {
+        line.Fields.push_back(text.substr(first, position - first));
+      }
+    }
+    if (!line.Fields.empty())
+    {
+      lines.push_back(std::move(line));
+    }
+  }
+  if (file.bad())
+  {
+    throw InputError(path + ": reading failed after line " + std::to_string(number));
+  }
+  return lines;
+}
+
+std::string
+Where(const std::string & path, const TetGenLine & line, std::size_t field)
+{
+  return path + " line " + std::to_string(line.Number) + " field " + std::to_string(field + 1);
+}
+
+long long
+ParseTetGenInteger(const std::string & path, const TetGenLine & line, std::size_t field, const char * what)
+{
+  if (field >= line.Fields.size())
+  {
+    throw InputError(path + " line " + std::to_string(line.Number) + ": " + what + " is missing");
+  }
+  const std::string & text = line.Fields[field];
+  errno = 0;
+  char * end = nullptr;
+  const long long value = std::strtoll(text.c_str(), &end, 10);
+  if (end == text.c_str() || *end != '\0' || errno == ERANGE)
+  {
+    throw InputError(Where(path, line, field) + ": " + what + " '" + text.substr(0, 40) + "' is not an integer");
+  }
+  return value;
+}
+
+double
+ParseTetGenReal(const std::string & path, const TetGenLine & line, std::size_t field, const char * what)
+{
+  if (field >= line.Fields.size())
+  {
+    throw InputError(path + " line " + std::to_string(line.Number) + ": " + what + " is missing");
+  }
+  const std::string & text = line.Fields[field];
+  char * end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(value))
+  {
+    throw InputError(Where(path, line, field) + ": " + what + " '" + text.substr(0, 40) + "' is not a finite number");
+  }
+  return value;
+}
+
+// A count in a header: non-negative, and no more than the data lines that follow (a truncated file is refused before
+// anything is allocated).
+std::size_t
+ParseTetGenCount(const std::string & path, const std::vector<TetGenLine> & lines, const char * what)
+{
+  const long long count = ParseTetGenInteger(path, lines.front(), 0, what);
+  const std::size_t available = lines.size() - 1;
+  if (count < 1)
+  {
+    throw InputError(Where(path, lines.front(), 0) + ": " + what + " " + std::to_string(count) +
+                     ": must be at least 1");
+  }
+  if (static_cast<unsigned long long>(count) > available)
+  {
+    throw InputError(Where(path, lines.front(), 0) + ": " + what + " " + std::to_string(count) + ", but the file has " +
+                     std::to_string(available) + " data lines (truncated?)");
+  }
+  return static_cast<std::size_t>(count);
+}
 
 TetrahedralMesh
 ReadNodeEle(const std::string & path)
@@ -141,50 +222,99 @@ ReadNodeEle(const std::string & path)
   base.replace_extension();
   const std::string nodePath = base.string() + ".node";
   const std::string elePath = base.string() + ".ele";
-  CheckReadable(nodePath);
-  CheckReadable(elePath);
-  tetgenio io;
-  const std::string baseName = base.string();
-  std::vector<char> name(baseName.begin(), baseName.end());
-  name.push_back('\0');
-  bool nodesRead = false;
-  bool tetrahedraRead = false;
+  const std::vector<TetGenLine> nodes = ReadTetGenLines(nodePath);
+  const std::vector<TetGenLine> elements = ReadTetGenLines(elePath);
+  if (nodes.empty())
   {
-    const SilencedStandardOutput silenced;
-    nodesRead = io.load_node(name.data()) && io.numberofpoints > 0;
-    tetrahedraRead = nodesRead && io.load_tet(name.data()) && io.numberoftetrahedra > 0;
+    throw InputError(nodePath + ": no header line (<points> <dimension> <attributes> <boundary markers>)");
   }
-  if (!nodesRead)
+  if (elements.empty())
   {
-    throw InputError(nodePath + ": not a readable TetGen .node file");
+    throw InputError(elePath + ": no header line (<tetrahedra> <nodes per tetrahedron> <attributes>)");
   }
-  if (!tetrahedraRead)
+
+  // .node: <points> <dimension = 3> [<attributes> [<boundary markers 0|1>]], then <index> <x> <y> <z> ...
+  const std::size_t pointCount = ParseTetGenCount(nodePath, nodes, "number of points");
+  const long long dimension =
+    nodes.front().Fields.size() > 1 ? ParseTetGenInteger(nodePath, nodes.front(), 1, "dimension") : 3;
+  if (dimension != 3)
   {
-    throw InputError(elePath + ": not a readable TetGen .ele file (or no tetrahedra)");
-  }
-  if (io.numberofcorners != 4)
-  {
-    throw InputError(elePath + ": tetrahedra with " + std::to_string(io.numberofcorners) +
-                     " nodes; only linear (4-node) tetrahedra are supported");
+    throw InputError(Where(nodePath, nodes.front(), 1) + ": dimension " + std::to_string(dimension) +
+                     ": tetrahedral meshes are 3-D");
   }
   TetrahedralMesh mesh;
-  mesh.Vertices.resize(io.numberofpoints, 3);
-  std::copy(io.pointlist, io.pointlist + 3 * io.numberofpoints, mesh.Vertices.data());
-  mesh.Tetrahedra.resize(io.numberoftetrahedra, 4);
-  for (int t = 0; t < io.numberoftetrahedra; ++t)
+  mesh.Vertices.resize(Eigen::Index(pointCount), 3);
+  long long firstIndex = 0;
+  for (std::size_t p = 0; p < pointCount; ++p)
   {
-    for (int c = 0; c < 4; ++c)
+    const TetGenLine & line = nodes[p + 1];
+    const long long index = ParseTetGenInteger(nodePath, line, 0, "point index");
+    if (p == 0)
     {
-      mesh.Tetrahedra(t, c) = io.tetrahedronlist[t * 4 + c] - io.firstnumber;
+      if (index != 0 && index != 1)
+      {
+        throw InputError(Where(nodePath, line, 0) + ": the first point's index is " + std::to_string(index) +
+                         "; TetGen numbers points from 0 or 1");
+      }
+      firstIndex = index;
+    }
+    else if (index != firstIndex + static_cast<long long>(p))
+    {
+      throw InputError(Where(nodePath, line, 0) + ": point index " + std::to_string(index) + ", expected " +
+                       std::to_string(firstIndex + static_cast<long long>(p)) + " (points are numbered in order)");
+    }
+    for (int d = 0; d < 3; ++d)
+    {
+      mesh.Vertices(Eigen::Index(p), d) = ParseTetGenReal(nodePath, line, std::size_t(d) + 1, "coordinate");
     }
   }
-  if (io.numberoftetrahedronattributes > 0)
+
+  // .ele: <tetrahedra> <nodes per tetrahedron = 4> [<attributes>], then <index> <n1> <n2> <n3> <n4> [<region>].
+  const std::size_t tetrahedronCount = ParseTetGenCount(elePath, elements, "number of tetrahedra");
+  const long long corners =
+    elements.front().Fields.size() > 1 ? ParseTetGenInteger(elePath, elements.front(), 1, "nodes per tetrahedron") : 4;
+  if (corners != 4)
   {
-    mesh.Regions.resize(io.numberoftetrahedra);
-    for (int t = 0; t < io.numberoftetrahedra; ++t)
+    throw InputError(Where(elePath, elements.front(), 1) + ": tetrahedra with " + std::to_string(corners) +
+                     " nodes; only linear (4-node) tetrahedra are supported");
+  }
+  const long long attributes =
+    elements.front().Fields.size() > 2 ? ParseTetGenInteger(elePath, elements.front(), 2, "number of attributes") : 0;
+  if (attributes < 0 || attributes > 1000)
+  {
+    throw InputError(Where(elePath, elements.front(), 2) + ": number of attributes " + std::to_string(attributes) +
+                     ": must lie in [0, 1000]");
+  }
+  mesh.Tetrahedra.resize(Eigen::Index(tetrahedronCount), 4);
+  if (attributes > 0)
+  {
+    mesh.Regions.resize(Eigen::Index(tetrahedronCount));
+  }
+  const long long lastIndex = firstIndex + static_cast<long long>(pointCount) - 1;
+  for (std::size_t t = 0; t < tetrahedronCount; ++t)
+  {
+    const TetGenLine & line = elements[t + 1];
+    ParseTetGenInteger(elePath, line, 0, "tetrahedron index");
+    for (int c = 0; c < 4; ++c)
     {
-      mesh.Regions(t) =
-        static_cast<int>(std::lround(io.tetrahedronattributelist[t * io.numberoftetrahedronattributes]));
+      const long long node = ParseTetGenInteger(elePath, line, std::size_t(c) + 1, "node index");
+      if (node < firstIndex || node > lastIndex)
+      {
+        throw InputError(Where(elePath, line, std::size_t(c) + 1) + ": node index " + std::to_string(node) +
+                         " does not exist in " + nodePath + " (points " + std::to_string(firstIndex) + " to " +
+                         std::to_string(lastIndex) + ")");
+      }
+      mesh.Tetrahedra(Eigen::Index(t), c) = static_cast<int>(node - firstIndex);
+    }
+    if (attributes > 0)
+    {
+      const double region = ParseTetGenReal(elePath, line, 5, "region attribute");
+      if (std::abs(region) > 1e9)
+      {
+        throw InputError(Where(elePath, line, 5) + ": region attribute " + line.Fields[5].substr(0, 40) +
+                         " is out of range");
+      }
+      mesh.Regions(Eigen::Index(t)) = static_cast<int>(std::lround(region));
     }
   }
   return mesh;

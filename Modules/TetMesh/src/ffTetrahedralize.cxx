@@ -1,4 +1,5 @@
-// TetGen tetrahedralization (tetgen.h is included only here and in ffTetrahedralMeshIO.cxx, for .node/.ele).
+// TetGen tetrahedralization (tetgen.h is included only here; .node/.ele files are read by ffTetrahedralMeshIO.cxx's own
+// parser).
 #include "ffTetrahedralize.h"
 
 #include "ffInputError.h"

@@ -84,16 +84,6 @@ VTUText(const std::string & points,
 const std::string CubePoints = "0 0 0 1 0 0 0 1 0 1 1 0 0 0 1 1 0 1 0 1 1 1 1 1";
 const std::string HexahedronConnectivity = "0 1 3 2 4 5 7 6";
 
-std::size_t
-FilesIn(const std::filesystem::path & directory)
-{
-  std::size_t count = 0;
-  for ([[maybe_unused]] const auto & entry : std::filesystem::directory_iterator(directory))
-  {
-    ++count;
-  }
-  return count;
-}
 } // namespace
 
 TEST(TetrahedralMeshIO, VTURoundTripIsBitwiseExact)
@@ -107,7 +97,7 @@ TEST(TetrahedralMeshIO, VTURoundTripIsBitwiseExact)
   const std::string path = (directory / "mesh.vtu").string();
   WriteTetrahedralMesh(path, mesh, { displacement }, { quality });
   // Only the file itself: the temporary was renamed.
-  EXPECT_EQ(FilesIn(directory), 1u);
+  EXPECT_EQ(FilesIn(directory).size(), 1u);
 
   const TetrahedralMesh read = ReadTetrahedralMesh(path);
   ASSERT_EQ(read.Vertices.rows(), mesh.Vertices.rows());
@@ -172,7 +162,7 @@ TEST(TetrahedralMeshIO, ReadsTetGenNodeEleWithoutAttributesAsOneRegion)
   const auto directory = TestOutputDirectory("TetrahedralMeshIO_NodeEleNoRegion");
   WriteText(directory / "pair.node", NodeText);
   WriteText(directory / "pair.ele", "2 4 0\n1 1 2 3 4\n2 2 3 4 5\n");
-  // tetgenio's loaders announce every file on standard output; a command's output must not get that.
+  // tetgenio's loaders announced every file on standard output; a command's output must not get that.
   ::testing::internal::CaptureStdout();
   const TetrahedralMesh mesh = ReadTetrahedralMesh((directory / "pair.node").string());
   EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
@@ -215,6 +205,50 @@ TEST(TetrahedralMeshIO, MissingEleIsNamed)
   WriteText(directory / "lonely.node", NodeText);
   const std::string message = InputErrorMessage([&] { ReadTetrahedralMesh((directory / "lonely.node").string()); });
   EXPECT_TRUE(Contains(message, (directory / "lonely.ele").string())) << message;
+}
+
+// Every malformed .node/.ele is refused with the file, line and field, before anything is allocated: TetGen's own
+// loaders aborted the process on these (a thrown int, or SIGSEGV).
+TEST(TetrahedralMeshIO, RefusesMalformedNodeEleNamingTheLine)
+{
+  const auto directory = TestOutputDirectory("TetrahedralMeshIO_MalformedNodeEle");
+  struct Malformed
+  {
+    const char * Name;
+    std::string Node;
+    std::string Ele;
+    const char * File;
+    std::vector<std::string> Expected;
+  };
+  const std::string node = NodeText;
+  const std::vector<Malformed> cases = {
+    { "index", node, "2 4 0\n1 1 2 3 4\n2 2 3 4 6\n", ".ele", { "line 3 field 5", "node index 6", "points 1 to 5" } },
+    { "negative", node, "1 4 0\n1 -1 2 3 4\n", ".ele", { "line 2 field 2", "node index -1" } },
+    { "huge", node, "2000000000 4 0\n1 1 2 3 4\n", ".ele", { "line 1 field 1", "2000000000", "1 data lines" } },
+    { "overflow", node, "99999999999999999999999 4 0\n", ".ele", { "line 1 field 1", "not an integer" } },
+    { "truncated", "5 3 0 0\n1 0 0 0\n2 1 0 0\n", "1 4 0\n1 1 2 3 4\n", ".node", { "line 1", "truncated" } },
+    { "short", node, "1 4 0\n1 1 2 3\n", ".ele", { "line 2", "node index is missing" } },
+    { "text", "2 3 0 0\n1 0 0 abc\n2 1 0 0\n", "1 4 0\n1 1 2 1 2\n", ".node", { "line 2 field 4", "'abc'" } },
+    { "nan", "2 3 0 0\n1 0 nan 0\n2 1 0 0\n", "1 4 0\n1 1 2 1 2\n", ".node", { "line 2 field 3", "finite" } },
+    { "order", "2 3 0 0\n1 0 0 0\n3 1 0 0\n", "1 4 0\n1 1 2 1 2\n", ".node", { "line 3 field 1", "expected 2" } },
+    { "dimension", "2 2 0 0\n1 0 0\n2 1 0\n", "1 4 0\n1 1 2 1 2\n", ".node", { "dimension 2" } },
+    { "empty", "# nothing\n", "1 4 0\n1 1 2 3 4\n", ".node", { "no header line" } },
+    { "quadratic", node, "1 10 0\n1 1 2 3 4 5 1 2 3 4 5\n", ".ele", { "10 nodes" } },
+    { "attributes", node, "1 4 2000000000\n1 1 2 3 4\n", ".ele", { "number of attributes 2000000000" } },
+    { "region", node, "1 4 1\n1 1 2 3 4\n", ".ele", { "line 2", "region attribute is missing" } },
+  };
+  for (const Malformed & bad : cases)
+  {
+    const std::string base = (directory / bad.Name).string();
+    WriteText(base + ".node", bad.Node);
+    WriteText(base + ".ele", bad.Ele);
+    const std::string message = InputErrorMessage([&] { ReadTetrahedralMesh(base + ".node"); });
+    EXPECT_TRUE(Contains(message, base + bad.File)) << bad.Name << ": " << message;
+    for (const std::string & expected : bad.Expected)
+    {
+      EXPECT_TRUE(Contains(message, expected)) << bad.Name << ": " << message;
+    }
+  }
 }
 
 TEST(TetrahedralMeshIO, MissingFileIsNamed)
@@ -278,7 +312,7 @@ TEST(TetrahedralMeshIO, WriteToAMissingFolderLeavesNoFile)
   EXPECT_TRUE(Contains(message, path.string())) << message;
   EXPECT_FALSE(std::filesystem::exists(path));
   EXPECT_FALSE(std::filesystem::exists(directory / "absent"));
-  EXPECT_EQ(FilesIn(directory), 0u);
+  EXPECT_EQ(FilesIn(directory).size(), 0u);
 }
 
 TEST(TetrahedralMeshIO, WrongExtensionIsRefused)
@@ -287,7 +321,7 @@ TEST(TetrahedralMeshIO, WrongExtensionIsRefused)
   const std::filesystem::path path = directory / "mesh.vtk";
   const std::string message = InputErrorMessage([&] { WriteTetrahedralMesh(path.string(), TwoRegionMesh()); });
   EXPECT_TRUE(Contains(message, path.string())) << message;
-  EXPECT_EQ(FilesIn(directory), 0u);
+  EXPECT_EQ(FilesIn(directory).size(), 0u);
 
   WriteText(directory / "mesh.obj", "v 0 0 0\n");
   const std::string read = InputErrorMessage([&] { ReadTetrahedralMesh((directory / "mesh.obj").string()); });
@@ -315,5 +349,5 @@ TEST(TetrahedralMeshIO, ArraysOfTheWrongLengthOrNaNAreRefused)
   broken = mesh;
   broken.Tetrahedra(0, 0) = static_cast<int>(mesh.Vertices.rows());
   EXPECT_THROW(WriteTetrahedralMesh(path, broken), InputError);
-  EXPECT_EQ(FilesIn(directory), 0u);
+  EXPECT_EQ(FilesIn(directory).size(), 0u);
 }
