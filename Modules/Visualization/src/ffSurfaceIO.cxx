@@ -26,6 +26,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
+#include <cstdlib>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -101,6 +103,109 @@ CheckReadable(const std::string & path)
   }
 }
 
+/** vtkOBJReader reads a coordinate it cannot parse ("abc", "nan") as 0 and skips face indices out of range without a
+ * word: every `v`, `vt`, `vn` value and every `f` index is checked here first, with the 1-based line. */
+void
+CheckOBJText(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  std::string line;
+  std::size_t number = 0;
+  // Elements defined so far: vertices, texture coordinates, normals.
+  std::array<long long, 3> counts{ 0, 0, 0 };
+  const auto fail = [&](const std::string & message)
+  { throw InputError(path + " line " + std::to_string(number) + ": " + message); };
+  std::vector<std::string> fields;
+  while (std::getline(file, line))
+  {
+    ++number;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    fields.clear();
+    std::size_t at = 0;
+    while (at < line.size())
+    {
+      while (at < line.size() && std::isspace(static_cast<unsigned char>(line[at])))
+      {
+        ++at;
+      }
+      const std::size_t begin = at;
+      while (at < line.size() && !std::isspace(static_cast<unsigned char>(line[at])))
+      {
+        ++at;
+      }
+      if (at > begin)
+      {
+        fields.push_back(line.substr(begin, at - begin));
+      }
+    }
+    if (fields.empty() || fields[0][0] == '#')
+    {
+      continue;
+    }
+    const std::string & key = fields[0];
+    if (key == "v" || key == "vt" || key == "vn")
+    {
+      const std::size_t needed = key == "vt" ? 2 : 3;
+      if (fields.size() < needed + 1)
+      {
+        fail("'" + key + "' needs " + std::to_string(needed) + " numbers, found " + std::to_string(fields.size() - 1));
+      }
+      for (std::size_t k = 1; k < fields.size(); ++k)
+      {
+        char * end = nullptr;
+        const double value = std::strtod(fields[k].c_str(), &end);
+        if (end == fields[k].c_str() || *end != '\0' || !std::isfinite(value))
+        {
+          fail("'" + fields[k].substr(0, 40) + "' (value " + std::to_string(k) + " of '" + key +
+               "') is not a finite number");
+        }
+      }
+      ++counts[key == "v" ? 0 : (key == "vt" ? 1 : 2)];
+    }
+    else if (key == "f" || key == "l" || key == "p")
+    {
+      for (std::size_t k = 1; k < fields.size(); ++k)
+      {
+        // v, v/vt, v//vn or v/vt/vn: each index must name an element defined so far (negative ones count back from
+        // the last). vtkOBJReader crashes on a texture or normal index out of range.
+        const std::string & corner = fields[k];
+        std::size_t begin = 0;
+        for (int part = 0; part < 3 && begin <= corner.size(); ++part)
+        {
+          const std::size_t slash = std::min(corner.find('/', begin), corner.size());
+          const std::string text = corner.substr(begin, slash - begin);
+          begin = slash + 1;
+          if (text.empty() && part > 0)
+          {
+            continue; // v//vn
+          }
+          char * end = nullptr;
+          errno = 0;
+          const long long index = std::strtoll(text.c_str(), &end, 10);
+          if (end == text.c_str() || *end != '\0' || errno == ERANGE)
+          {
+            fail("face index '" + corner.substr(0, 40) + "' is not an integer (or v/vt/vn of integers)");
+          }
+          const long long defined = counts[part];
+          const char * const what[] = { "vertex", "texture coordinate", "normal" };
+          if (index == 0 || index > defined || index < -defined)
+          {
+            fail("face index " + std::to_string(index) + " refers to no " + what[part] + " (" +
+                 std::to_string(defined) + " so far; OBJ indices start at 1)");
+          }
+          if (index < 0)
+          {
+            fail("relative (negative) face index " + std::to_string(index) + ": not supported by the OBJ reader");
+          }
+        }
+      }
+    }
+  }
+}
+
 /** Runs `reader` on `path`, throwing InputError with VTK's own message on failure. */
 template <typename TReader>
 vtkSmartPointer<vtkPolyData>
@@ -140,6 +245,7 @@ ReadPolyData(const std::string & path, SurfaceFormat format)
     }
     case SurfaceFormat::OBJ:
     {
+      CheckOBJText(path);
       const auto reader = vtkSmartPointer<vtkOBJReader>::New();
       return RunReader(reader.Get(), path, messages);
     }

@@ -28,17 +28,7 @@ ExpectReadError(const std::string & path, const std::vector<std::string> & expec
   return ExpectInputError([&]() { foldfree::ReadSurface(path); }, path, expected);
 }
 
-std::vector<std::string>
-FilesIn(const std::filesystem::path & folder)
-{
-  std::vector<std::string> names;
-  for (const auto & entry : std::filesystem::directory_iterator(folder))
-  {
-    names.push_back(entry.path().filename().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using foldfree::testing::FilesIn;
 
 /** A sphere whose coordinates are not representable in float, with point and cell arrays. */
 TriangleSurface
@@ -375,6 +365,30 @@ TEST(SurfaceIO, RefusesWhatIsNotATriangleSurface)
   ExpectReadError(WriteFile(folder / "line.vtp", StripVTP("0 1 6", "3", "0 6")), { "1 line cell" });
   ExpectReadError(WriteFile(folder / "range.vtp", StripVTP("0 1 9", "3")), { "polygon 0", "point 9", "7 points" });
   ExpectReadError(WriteFile(folder / "points.obj", "v 0 0 0\nv 1 0 0\n"), { "no triangles" });
+}
+
+// vtkOBJReader read "abc" and "nan" as 0 and skipped faces out of range: every value and index is checked first.
+TEST(SurfaceIO, RefusesOBJValuesThatAreNotNumbersNamingTheLine)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_OBJValues");
+  const std::string three = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  ExpectReadError(WriteFile(folder / "text.obj", "v 0 0 0\nv abc 0 1\nv 0 1 0\nf 1 2 3\n"),
+                  { "line 2", "'abc'", "not a finite number" });
+  ExpectReadError(WriteFile(folder / "nan.obj", "v 0 0 0\nv nan 0 1\nv 0 1 0\nf 1 2 3\n"), { "line 2", "'nan'" });
+  ExpectReadError(WriteFile(folder / "inf.obj", three + "v 1e999 0 0\nf 1 2 3\n"), { "line 4", "'1e999'" });
+  ExpectReadError(WriteFile(folder / "short.obj", "v 0 0\n" + three + "f 2 3 4\n"), { "line 1", "3 numbers" });
+  ExpectReadError(WriteFile(folder / "range.obj", three + "f 1 2 4\n"), { "line 4", "face index 4", "no vertex" });
+  ExpectReadError(WriteFile(folder / "zero.obj", three + "f 0 1 2\n"), { "line 4", "face index 0" });
+  ExpectReadError(WriteFile(folder / "word.obj", three + "f 1 two 3\n"), { "line 4", "'two'" });
+  ExpectReadError(WriteFile(folder / "texture.obj", three + "vt 0 x\nf 1 2 3\n"), { "line 4", "'x'" });
+  // vtkOBJReader crashed on these: a texture coordinate or normal that does not exist.
+  ExpectReadError(WriteFile(folder / "novt.obj", three + "f 1/1 2/1 3/1\n"), { "line 4", "no texture coordinate" });
+  ExpectReadError(WriteFile(folder / "novn.obj", three + "vn 0 0 1\nf 1//1 2//2 3//1\n"), { "line 5", "no normal" });
+  ExpectReadError(WriteFile(folder / "relative.obj", three + "f -3 -2 -1\n"), { "line 4", "relative" });
+  // Slash forms that name what exists are fine.
+  const TriangleSurface slashes =
+    foldfree::ReadSurface(WriteFile(folder / "slashes.obj", three + "vt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\n"));
+  EXPECT_EQ(slashes.Triangles.rows(), 1);
 }
 
 TEST(SurfaceIO, ReportsVTKErrorsWithoutPrinting)
