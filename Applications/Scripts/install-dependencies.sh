@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  cmake ninja-build g++ ccache pkg-config clang-format
+  cmake ninja-build g++ ccache pkg-config clang-format python3
   # Core and the command line
   libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   # tests and benchmarks

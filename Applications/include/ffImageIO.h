@@ -5,6 +5,7 @@
 #include "ffCompositeMap.h"
 #include "ffImageCommandSupport.h"
 #include "ffImageVoxelCentres.h"
+#include "ffFileExtension.h"
 #include "ffInputError.h"
 
 #include "itkCommand.h"
@@ -46,6 +47,12 @@ ReadImageHeader(const std::string & path, const std::string & option);
  * with 0 and sets non-finite values to 0, and reports success. Other formats are left to ITK. */
 void
 CheckImageDataComplete(const std::string & path, const std::string & option);
+
+/** Throws InputError naming `finalPath` when the image written to `stagedPath` is incomplete: ITK's NIfTI, MetaImage
+ * and PNG writers report a full disk on the console at most, and leave a truncated file. NIfTI (decompressed), raw
+ * MetaImage and PNG files are measured against their headers; every file must exist and be re-readable by ITK. */
+void
+VerifyWrittenImage(const std::string & stagedPath, const std::string & finalPath);
 
 namespace detail
 {
@@ -111,10 +118,22 @@ ReadImage(const std::string & path, const std::string & option)
   return image;
 }
 
+/** Throws InputError naming `finalPath` when the file system of `stagedPath` has less than `bytes` (plus a margin)
+ * free: ITK's PNG writer crashes (SIGSEGV in libpng) when the disk fills during the write, so a PNG is only begun
+ * when its uncompressed size fits. */
+void
+CheckFreeSpace(const std::string & stagedPath, const std::string & finalPath, double bytes);
+
 template <typename TImage>
 void
 WriteImage(const TImage * image, const std::string & stagedPath, const std::string & finalPath)
 {
+  if (LowerCaseExtension(finalPath) == ".png")
+  {
+    CheckFreeSpace(stagedPath,
+                   finalPath,
+                   double(image->GetBufferedRegion().GetNumberOfPixels()) * double(sizeof(typename TImage::PixelType)));
+  }
   auto writer = itk::ImageFileWriter<TImage>::New();
   writer->SetInput(image);
   writer->SetFileName(stagedPath);
@@ -125,8 +144,9 @@ WriteImage(const TImage * image, const std::string & stagedPath, const std::stri
   }
   catch (const itk::ExceptionObject & error)
   {
-    throw InputError("'" + finalPath + "': cannot write the image: " + error.GetDescription());
+    throw InputError("'" + finalPath + "': cannot write the image: " + ITKErrorMessage(error));
   }
+  VerifyWrittenImage(stagedPath, finalPath);
 }
 
 /** Writes `image` with pixel type TPixel: rounded and clamped to TPixel's range for integer types. */

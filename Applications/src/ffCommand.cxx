@@ -43,6 +43,10 @@ CheckDistinctPaths(const std::vector<std::string> & inputs, const std::vector<st
 void
 CheckOutputPath(const std::string & path, bool overwrite, const std::string & option)
 {
+  if (std::filesystem::is_directory(path))
+  {
+    throw InputError("output file '" + path + "' (" + option + ") is a folder; give a file name");
+  }
   if (!overwrite && std::filesystem::exists(path))
   {
     throw InputError("output file '" + path + "' (" + option +
@@ -136,6 +140,10 @@ StagedOutputs::Commit()
     {
       throw InputError("'" + file.Final + "' was not written" + (error ? ": " + error.message() : " (empty file)") +
                        "; no output was replaced");
+    }
+    if (fs::is_directory(file.Final, error))
+    {
+      throw InputError("'" + file.Final + "' is a folder; no output was replaced");
     }
     if (!file.Existed && fs::exists(file.Final, error))
     {

@@ -18,6 +18,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <new>
 #include <optional>
 #include <vector>
 
@@ -189,12 +193,204 @@ MeasureNIfTI(const std::string & path)
   gzclose(file);
   return size;
 }
+std::string
+LowerCase(std::string text)
+{
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return text;
+}
+
+bool
+EndsWith(const std::string & text, const std::string & suffix)
+{
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// What is wrong with a PNG file's structure, or "": the chunks must fit in the file, IHDR come first and IEND last,
+// and the IDAT data must inflate to the rows IHDR declares. libpng (under ITK's and VTK's readers) aborts the process
+// on a short read.
+std::string
+PNGProblem(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const auto u32 = [&bytes](std::size_t at)
+  {
+    return (std::uint32_t(std::uint8_t(bytes[at])) << 24) | (std::uint32_t(std::uint8_t(bytes[at + 1])) << 16) |
+           (std::uint32_t(std::uint8_t(bytes[at + 2])) << 8) | std::uint32_t(std::uint8_t(bytes[at + 3]));
+  };
+  if (bytes.size() < 8 || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0)
+  {
+    return {}; // not a PNG: the reader that recognises it (or none) decides
+  }
+  std::size_t at = 8;
+  std::string idat;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  int bitDepth = 0;
+  int colourType = 0;
+  int interlace = 0;
+  bool ended = false;
+  for (int chunk = 0; !ended; ++chunk)
+  {
+    if (at + 12 > bytes.size())
+    {
+      return "the file ends inside chunk " + std::to_string(chunk + 1) + " (truncated)";
+    }
+    const std::uint32_t length = u32(at);
+    const std::string type = bytes.substr(at + 4, 4);
+    if (length > 0x7fffffffu || at + 12 + std::size_t(length) > bytes.size())
+    {
+      return "chunk " + std::to_string(chunk + 1) + " ('" + type + "') runs past the end of the file (truncated)";
+    }
+    if (chunk == 0 && (type != "IHDR" || length != 13))
+    {
+      return "the first chunk is not a 13-byte IHDR header";
+    }
+    if (type == "IHDR")
+    {
+      width = u32(at + 8);
+      height = u32(at + 12);
+      bitDepth = std::uint8_t(bytes[at + 16]);
+      colourType = std::uint8_t(bytes[at + 17]);
+      interlace = std::uint8_t(bytes[at + 20]);
+    }
+    else if (type == "IDAT")
+    {
+      idat.append(bytes, at + 8, length);
+    }
+    ended = type == "IEND";
+    at += 12 + std::size_t(length);
+  }
+  if (width == 0 || height == 0 || width > 1000000 || height > 1000000)
+  {
+    return "IHDR declares " + std::to_string(width) + " x " + std::to_string(height) + " pixels";
+  }
+  const int channels = colourType == 0 ? 1 : colourType == 2 ? 3 : colourType == 3 ? 1 : colourType == 4 ? 2 : 4;
+  const std::uint64_t rowBytes = (std::uint64_t(width) * std::uint64_t(channels * bitDepth) + 7) / 8;
+  // Interlaced images hold 7 passes: at least the rows, at most about twice as many filter bytes.
+  const std::uint64_t expected = std::uint64_t(height) * (rowBytes + 1);
+  z_stream stream{};
+  if (inflateInit(&stream) != Z_OK)
+  {
+    return {};
+  }
+  stream.next_in = reinterpret_cast<Bytef *>(idat.data());
+  stream.avail_in = uInt(idat.size());
+  std::vector<unsigned char> buffer(1u << 16);
+  std::uint64_t inflated = 0;
+  int status = Z_OK;
+  while (status == Z_OK)
+  {
+    stream.next_out = buffer.data();
+    stream.avail_out = uInt(buffer.size());
+    status = inflate(&stream, Z_NO_FLUSH);
+    inflated += buffer.size() - stream.avail_out;
+    if (status == Z_BUF_ERROR && stream.avail_in == 0)
+    {
+      break;
+    }
+  }
+  inflateEnd(&stream);
+  if (status != Z_STREAM_END || (interlace == 0 ? inflated != expected : inflated < expected))
+  {
+    return "its image data (IDAT) inflate to " + std::to_string(inflated) + " of the " + std::to_string(expected) +
+           " bytes IHDR declares (truncated or damaged)";
+  }
+  return {};
+}
+
+// A MetaImage whose data (LOCAL or a separate file, uncompressed) is shorter than DimSize x channels x the element
+// size: ITK prints "data not read completely" and goes on with the rest as 0.
+std::string
+MetaImageProblem(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  std::string line;
+  std::map<std::string, std::string> keys;
+  std::uint64_t headerBytes = 0;
+  while (std::getline(file, line) && headerBytes < 65536)
+  {
+    headerBytes += line.size() + 1;
+    const std::size_t equals = line.find('=');
+    if (equals == std::string::npos)
+    {
+      continue;
+    }
+    const auto trim = [](std::string text)
+    {
+      const std::size_t first = text.find_first_not_of(" \t\r");
+      const std::size_t last = text.find_last_not_of(" \t\r");
+      return first == std::string::npos ? std::string() : text.substr(first, last - first + 1);
+    };
+    const std::string key = trim(line.substr(0, equals));
+    keys[key] = trim(line.substr(equals + 1));
+    if (key == "ElementDataFile")
+    {
+      break;
+    }
+  }
+  if (keys.count("ElementDataFile") == 0 || keys.count("DimSize") == 0 || keys.count("ElementType") == 0 ||
+      LowerCase(keys["CompressedData"]) == "true" || keys.count("HeaderSize") != 0)
+  {
+    return {};
+  }
+  static const std::map<std::string, int> sizes = { { "MET_CHAR", 1 },       { "MET_UCHAR", 1 }, { "MET_SHORT", 2 },
+                                                    { "MET_USHORT", 2 },     { "MET_INT", 4 },   { "MET_UINT", 4 },
+                                                    { "MET_LONG", 4 },       { "MET_ULONG", 4 }, { "MET_LONG_LONG", 8 },
+                                                    { "MET_ULONG_LONG", 8 }, { "MET_FLOAT", 4 }, { "MET_DOUBLE", 8 } };
+  const auto size = sizes.find(keys["ElementType"]);
+  if (size == sizes.end())
+  {
+    return {};
+  }
+  double elements = 1.0;
+  std::istringstream dims(keys["DimSize"]);
+  for (double n = 0.0; dims >> n;)
+  {
+    elements *= n;
+  }
+  const double channels =
+    keys.count("ElementNumberOfChannels") ? std::atof(keys["ElementNumberOfChannels"].c_str()) : 1.0;
+  const double expected = elements * std::max(channels, 1.0) * double(size->second);
+  std::error_code error;
+  double present = 0.0;
+  const std::string & data = keys["ElementDataFile"];
+  if (data == "LOCAL")
+  {
+    present = double(std::filesystem::file_size(path, error)) - double(headerBytes);
+  }
+  else if (data.find_first_of(" %") == std::string::npos && LowerCase(data) != "list")
+  {
+    const std::filesystem::path dataPath = std::filesystem::path(path).parent_path() / data;
+    present = double(std::filesystem::file_size(dataPath, error));
+  }
+  else
+  {
+    return {};
+  }
+  if (!error && present < expected)
+  {
+    const auto whole = [](double value) { return std::to_string(std::uint64_t(std::max(value, 0.0))); };
+    return "its data hold " + whole(present) + " of the " + whole(expected) + " bytes its header declares (DimSize " +
+           keys["DimSize"] + ", " + keys["ElementType"] + "; truncated?)";
+  }
+  return {};
+}
 } // namespace
 
 void
 CheckImageDataComplete(const std::string & path, const std::string & option)
 {
   // ITK's NIfTI reader fills the voxels a truncated file lacks with 0 and reports success.
+  const std::string lower = LowerCase(path);
+  const std::string problem = EndsWith(lower, ".png")                              ? PNGProblem(path)
+                              : EndsWith(lower, ".mha") || EndsWith(lower, ".mhd") ? MetaImageProblem(path)
+                                                                                   : std::string();
+  if (!problem.empty())
+  {
+    throw InputError(option + " '" + path + "': " + problem);
+  }
   const auto size = MeasureNIfTI(path);
   if (size && size->Present < size->Expected)
   {
@@ -211,6 +407,54 @@ CheckImageDataComplete(const std::string & path, const std::string & option)
   }
 }
 
+void
+CheckFreeSpace(const std::string & stagedPath, const std::string & finalPath, double bytes)
+{
+  std::error_code error;
+  const std::filesystem::path folder = std::filesystem::absolute(stagedPath).parent_path();
+  const auto space = std::filesystem::space(folder, error);
+  constexpr double margin = 1 << 20;
+  if (!error && double(space.available) < bytes + margin)
+  {
+    throw InputError("'" + finalPath + "': the disk is full (" + std::to_string(space.available) +
+                     " bytes free where the picture may need " + std::to_string(std::uint64_t(bytes + margin)) + ")");
+  }
+}
+
+void
+VerifyWrittenImage(const std::string & stagedPath, const std::string & finalPath)
+{
+  std::error_code error;
+  const auto bytes = std::filesystem::file_size(stagedPath, error);
+  if (error || bytes == 0)
+  {
+    throw InputError("'" + finalPath + "': the image was not written" + (error ? ": " + error.message() : "") +
+                     " (is the disk full?)");
+  }
+  try
+  {
+    CheckImageDataComplete(stagedPath, "written");
+    itk::ImageIOBase::Pointer io =
+      itk::ImageIOFactory::CreateImageIO(stagedPath.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+    if (!io)
+    {
+      throw InputError("no reader recognises it");
+    }
+    io->SetFileName(stagedPath);
+    io->ReadImageInformation();
+  }
+  catch (const std::exception & problem)
+  {
+    std::string why = problem.what();
+    const auto staged = why.find(stagedPath);
+    if (staged != std::string::npos)
+    {
+      why.replace(staged, stagedPath.size(), finalPath);
+    }
+    throw InputError("'" + finalPath + "': the written image is incomplete (is the disk full?): " + why);
+  }
+}
+
 itk::ImageIOBase::Pointer
 ReadImageHeader(const std::string & path, const std::string & option)
 {
@@ -222,6 +466,8 @@ ReadImageHeader(const std::string & path, const std::string & option)
   {
     throw InputError(option + " '" + path + "': no such file");
   }
+  // Before ITK opens it: libpng aborts the process on a truncated PNG, even when only the header is read.
+  CheckImageDataComplete(path, option);
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   if (!io)
@@ -299,6 +545,11 @@ RunReportingErrors(const std::string & command, std::ostream & err, const std::f
   catch (const itk::ExceptionObject & error)
   {
     err << "foldfree " << command << ": " << ITKErrorMessage(error) << "\n";
+  }
+  catch (const std::bad_alloc &)
+  {
+    err << "foldfree " << command
+        << ": out of memory (an input declares more data than this machine holds, or the job is too large)\n";
   }
   catch (const std::exception & error)
   {

@@ -1,6 +1,7 @@
 #include "ffMeshOverlayPNG.h"
 
 #include "ffDiskEmbedding.h"
+#include "ffImageIO.h"
 #include "ffInputError.h"
 
 #include "itkImage.h"
@@ -139,6 +140,7 @@ WriteMeshOverlayPNG(const std::string & stagedPath,
       }
     }
   }
+  CheckFreeSpace(stagedPath, finalPath, double(image->GetBufferedRegion().GetNumberOfPixels()) * 3.0);
   auto writer = itk::ImageFileWriter<RGBImage>::New();
   writer->SetInput(image);
   writer->SetFileName(stagedPath);
@@ -150,6 +152,7 @@ WriteMeshOverlayPNG(const std::string & stagedPath,
   {
     throw InputError(finalPath + ": cannot write the picture (" + std::string(error.GetDescription()) + ")");
   }
+  VerifyWrittenImage(stagedPath, finalPath);
 }
 
 } // namespace foldfree

@@ -1,5 +1,6 @@
 // foldfree warp: landmark-based foldover-free warping of a volume (or 2-D image) with ITK IO.
 #include "ffWarpCommand.h"
+#include "ffConstraintValidation.h"
 #include "ffWarpSettings.h"
 #include "ffCommand.h"
 #include "ffFileExtension.h"
@@ -139,6 +140,17 @@ RunWarp(const WarpSettings & settings,
   const std::string movingSource = settings.Landmarks.empty() ? settings.MovingLandmarks : settings.Landmarks;
   const auto fixed = ToITKPoints<VDimension>(landmarks.Fixed, fixedSource);
   const auto target = ToITKPoints<VDimension>(landmarks.Moving, movingSource);
+  try
+  {
+    ValidateConstraintPairs<VDimension>(landmarks.Fixed.leftCols(VDimension), landmarks.Moving.leftCols(VDimension));
+  }
+  catch (const InputError & error)
+  {
+    // The solver's message names the points (1-based rows); this names the files they came from.
+    throw InputError(
+      (fixedSource == movingSource ? "'" + fixedSource + "'" : "'" + fixedSource + "' and '" + movingSource + "'") +
+      ": " + error.what());
+  }
   const double readSeconds = SecondsSince(start);
 
   auto filter = FilterType::New();
@@ -184,7 +196,11 @@ RunWarp(const WarpSettings & settings,
   }
   catch (const itk::ExceptionObject & error)
   {
-    throw InputError(ITKErrorMessage(error));
+    // The filter's checks of the landmarks against the images name the landmark: add the file it came from.
+    const std::string message = ITKErrorMessage(error);
+    const bool aboutLandmarks = message.rfind("fixed landmark", 0) == 0 || message.rfind("moving landmark", 0) == 0;
+    throw InputError(
+      aboutLandmarks ? "'" + (message.rfind("fixed", 0) == 0 ? fixedSource : movingSource) + "': " + message : message);
   }
   progress.reset();
 

@@ -71,3 +71,15 @@ if(FOLDFREE_MODULE_Registration)
     PASS_REGULAR_EXPRESSION "converged after [0-9]+ iterations.*folded voxels 0.*outputs in"
     LABELS "Applications;e2e" RESOURCE_LOCK xvfb)
 endif()
+
+# Hostile input from outside the process (Testing/Probe): every case must exit 1 or 2, name the culprit and leave the
+# folder as it was. It drives every subcommand, so it needs every module.
+if(FOLDFREE_MODULE_Registration AND FOLDFREE_MODULE_TetMesh AND FOLDFREE_MODULE_MeshProcessing
+   AND FOLDFREE_MODULE_ShapeDeformation AND FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_Visualization)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME foldfree.HostileInputProbe
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/Testing/Probe/hostile_input_probe.py $<TARGET_FILE:foldfree>
+            ${PROJECT_BINARY_DIR}/Testing/Temporary/HostileInputProbe)
+  set_tests_properties(foldfree.HostileInputProbe PROPERTIES
+    PASS_REGULAR_EXPRESSION "[0-9]+ cases tried, [0-9]+ behaved, 0 did not" LABELS "Applications;e2e")
+endif()

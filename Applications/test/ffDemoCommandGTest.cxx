@@ -154,7 +154,7 @@ TEST(DemoCommand, BadLandmarkFileFailsNamingFileAndLine)
                                                "10,0,12,3\n";
   run = RunDemo({ "--landmarks", landmarks, "--report", report });
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
-  EXPECT_NE(run.Err.find("points 1 and 3 coincide"), std::string::npos) << run.Err;
+  EXPECT_NE(run.Err.find("points 2 and 4 coincide"), std::string::npos) << run.Err;
   EXPECT_FALSE(std::filesystem::exists(report));
 }
 

@@ -17,10 +17,13 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace
 {
@@ -540,6 +543,75 @@ TEST_F(JacobianCommand, TruncatedNiftiNonFiniteFieldsAndFoldersAreRefused)
     EXPECT_EQ(run.Err.find("no such file"), std::string::npos) << run.Err;
     EXPECT_EQ(Files(), before) << run.Err;
   }
+}
+
+// A full disk: ITK's NIfTI writer printed an error and the truncated file was renamed into place with exit 0 ("wrote
+// det J image"). The folder is a 64 kB tmpfs, which needs root; elsewhere the test is skipped.
+class SmallDisk
+{
+public:
+  explicit SmallDisk(const fs::path & folder) : m_Folder(folder)
+  {
+    fs::create_directories(folder);
+    const std::string command = "mount -t tmpfs -o size=64k tmpfs '" + folder.string() + "' 2>/dev/null";
+    m_Mounted = geteuid() == 0 && std::system(command.c_str()) == 0;
+  }
+  ~SmallDisk()
+  {
+    if (m_Mounted)
+    {
+      const std::string command = "umount '" + m_Folder.string() + "'";
+      [[maybe_unused]] const int ignored = std::system(command.c_str());
+    }
+  }
+  SmallDisk(const SmallDisk &) = delete;
+  SmallDisk &
+  operator=(const SmallDisk &) = delete;
+  bool
+  Mounted() const
+  {
+    return m_Mounted;
+  }
+
+private:
+  fs::path m_Folder;
+  bool m_Mounted{ false };
+};
+
+TEST_F(JacobianCommand, AFullDiskIsAnErrorAndLeavesNoFile)
+{
+  const auto field = AffineField<float, 3>(AffineMatrix(), Eigen::Vector3d::Zero(), 40);
+  Write(field.GetPointer(), Path("field.nii"));
+  const SmallDisk disk(m_Directory / "small");
+  if (!disk.Mounted())
+  {
+    GTEST_SKIP() << "mounting a 64 kB tmpfs needs root (mount -t tmpfs)";
+  }
+  const fs::path small = m_Directory / "small";
+  // 40^3 float determinants are 256 kB uncompressed: four times the disk (the compressed formats would fit: the
+  // determinant is constant).
+  for (const char * name : { "detj.nii" })
+  {
+    const std::string output = (small / name).string();
+    const CommandRun run = RunJacobian({ "--field", Path("field.nii"), "--jacobian", output, "--quiet" });
+    EXPECT_EQ(run.Code, foldfree::ExitFailure) << name << ": " << run.Out << run.Err;
+    EXPECT_NE(run.Err.find(output), std::string::npos) << run.Err;
+    EXPECT_NE(run.Err.find("disk"), std::string::npos) << run.Err;
+    EXPECT_EQ(run.Out.find("wrote"), std::string::npos) << run.Out;
+    EXPECT_TRUE(fs::is_empty(small)) << name;
+  }
+  // A report on a disk with no room left.
+  {
+    std::ofstream filler(small / "filler", std::ios::binary);
+    filler << std::string(70000, 'x');
+  }
+  const std::string report = (small / "report.json").string();
+  const CommandRun run = RunJacobian({ "--field", Path("field.nii"), "--report", report, "--quiet" });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out << run.Err;
+  EXPECT_NE(run.Err.find(report), std::string::npos) << run.Err;
+  EXPECT_FALSE(fs::exists(report));
+  fs::remove(small / "filler");
+  EXPECT_TRUE(fs::is_empty(small));
 }
 
 TEST(JacobianCommandHelp, ExplainsEveryOptionAndTheConvention)

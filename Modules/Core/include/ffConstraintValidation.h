@@ -10,7 +10,7 @@ namespace foldfree
 /** Checks that constraint points can carry an RBF interpolant with affine part (Eq. 4.5): at least
  * VDimension + 1 points, all coordinates finite, no two points coincident, and not all on one line (2D) or
  * plane (3D), since the affine block of K is then singular. Throws InputError naming `role` (e.g. "source
- * landmarks") and the offending points by 0-based index.
+ * landmarks") and the offending points by 1-based index (the row of a landmark file without its header).
  * @param[in] points  #C by VDimension constraint points
  * @param[in] role    what the points are, for the message
  */

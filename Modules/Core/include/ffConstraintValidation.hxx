@@ -29,7 +29,7 @@ ValidateConstraintPoints(const PointMatrix<VDimension> & points, std::string_vie
     if (!points.row(i).allFinite())
     {
       std::ostringstream message;
-      message << role << ": point " << i << " has a coordinate that is NaN or infinite (" << points.row(i) << ")";
+      message << role << ": point " << i + 1 << " has a coordinate that is NaN or infinite (" << points.row(i) << ")";
       throw InputError(message.str());
     }
   }
@@ -45,7 +45,7 @@ ValidateConstraintPoints(const PointMatrix<VDimension> & points, std::string_vie
       if ((points.row(i) - points.row(j)).norm() <= coincidence)
       {
         std::ostringstream message;
-        message << role << ": points " << j << " and " << i << " coincide (" << points.row(i)
+        message << role << ": points " << j + 1 << " and " << i + 1 << " coincide (" << points.row(i)
                 << "); each constraint point must be distinct";
         throw InputError(message.str());
       }
@@ -62,7 +62,7 @@ ValidateConstraintPoints(const PointMatrix<VDimension> & points, std::string_vie
   {
     const VectorType<VDimension> normal = svd.matrixV().col(VDimension - 1);
     std::ostringstream message;
-    message << role << ": all " << count << " points (0 to " << count - 1 << ") lie on one "
+    message << role << ": all " << count << " points (1 to " << count << ") lie on one "
             << (VDimension == 2 ? "line" : "plane") << " through (" << centroid.transpose() << ") with normal ("
             << normal.transpose() << "); the affine part of the RBF system needs points that span " << VDimension
             << " dimensions";

@@ -47,7 +47,8 @@ TEST(ConstraintValidation, NamesCoincidentPoints)
   points.row(4) = points.row(1);
   const std::string message = InputErrorOf([&] { foldfree::ValidateConstraintPoints<3>(points, "source landmarks"); });
   EXPECT_NE(message.find("source landmarks"), std::string::npos) << message;
-  EXPECT_NE(message.find("points 1 and 4 coincide"), std::string::npos) << message;
+  // 1-based, as a user counts the rows of a landmark file: rows 2 and 5.
+  EXPECT_NE(message.find("points 2 and 5 coincide"), std::string::npos) << message;
 }
 
 TEST(ConstraintValidation, RejectsCoplanarAndCollinearSets)
@@ -78,7 +79,7 @@ TEST(ConstraintValidation, RejectsTooFewPointsNaNAndCountMismatch)
   PointMatrix<3> withNaN = Tetrahedron();
   withNaN(2, 1) = std::nan("");
   message = InputErrorOf([&] { foldfree::ValidateConstraintPoints<3>(withNaN, "source landmarks"); });
-  EXPECT_NE(message.find("point 2"), std::string::npos) << message;
+  EXPECT_NE(message.find("point 3"), std::string::npos) << message;
   EXPECT_NE(message.find("NaN"), std::string::npos) << message;
 
   PointMatrix<3> withInf = Tetrahedron();

@@ -5,6 +5,8 @@
 #include "ffInputError.h"
 #include "ffSurfaceChecks.h"
 
+#include <Eigen/Geometry>
+
 #include <tetgen.h>
 
 #include <algorithm>
@@ -150,6 +152,33 @@ Tetrahedralize(const std::vector<TriangleSurface> & surfaces,
     CheckInputSurface(surface, source);
   }
   const TriangleSurface merged = MergeSurfaces(surfaces);
+  if (options.MaximumVolume > 0.0)
+  {
+    // TetGen would run for hours and then exhaust memory: estimate the tetrahedra the volume bound asks for first
+    // (the enclosed volume by the divergence theorem, over the largest surface).
+    double largest = 0.0;
+    for (const TriangleSurface & surface : surfaces)
+    {
+      double volume = 0.0;
+      for (Eigen::Index f = 0; f < surface.Triangles.rows(); ++f)
+      {
+        const Eigen::Vector3d a = surface.Vertices.row(surface.Triangles(f, 0)).transpose();
+        const Eigen::Vector3d b = surface.Vertices.row(surface.Triangles(f, 1)).transpose();
+        const Eigen::Vector3d c = surface.Vertices.row(surface.Triangles(f, 2)).transpose();
+        volume += a.dot(b.cross(c)) / 6.0;
+      }
+      largest = std::max(largest, std::abs(volume));
+    }
+    constexpr double MaximumTetrahedra = 2e7;
+    const double estimate = largest / options.MaximumVolume;
+    if (estimate > MaximumTetrahedra)
+    {
+      throw InputError(source + ": maximum tetrahedron volume " + Number(options.MaximumVolume) + " asks for about " +
+                       Number(estimate) + " tetrahedra in the enclosed volume " + Number(largest) +
+                       " (at most 2e7 are made, about 4 GB): choose a volume of at least " +
+                       Number(largest / MaximumTetrahedra));
+    }
+  }
   if (surfaces.size() > 1)
   {
     const SurfaceCheckReport check = CheckSurface(merged, true);

@@ -3,6 +3,7 @@
 #include "ffInputError.h"
 #include "ffSurfaceTextFiles.h"
 #include "ffSurfaceValidation.h"
+#include "ffTemporaryFiles.h"
 #include "ffVTKMessages.h"
 
 #include <vtkCellArray.h>
@@ -30,8 +31,11 @@
 #include <cstdlib>
 #include <climits>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <numeric>
 #include <random>
 #include <system_error>
@@ -206,6 +210,113 @@ CheckOBJText(const std::string & path)
   }
 }
 
+/** vtkPLYReader crashes on a file shorter than its header declares: the header is read here first, and the body
+ * must hold at least the declared elements (a line each in ASCII; the fixed-size properties, and each list's count,
+ * in binary). */
+void
+CheckPLYSize(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  std::string line;
+  std::size_t number = 0;
+  bool ascii = true;
+  double elements = 0.0;
+  double minimumBytes = 0.0;
+  double elementBytes = 0.0;
+  double elementCount = 0.0;
+  const std::map<std::string, int> sizes = { { "char", 1 },  { "uchar", 1 },   { "int8", 1 },   { "uint8", 1 },
+                                             { "short", 2 }, { "ushort", 2 },  { "int16", 2 },  { "uint16", 2 },
+                                             { "int", 4 },   { "uint", 4 },    { "int32", 4 },  { "uint32", 4 },
+                                             { "float", 4 }, { "float32", 4 }, { "double", 8 }, { "float64", 8 } };
+  const auto fail = [&](const std::string & message)
+  { throw InputError(path + " line " + std::to_string(number) + ": " + message); };
+  const auto closeElement = [&]()
+  {
+    minimumBytes += elementBytes * elementCount;
+    elementBytes = 0.0;
+  };
+  bool ended = false;
+  while (std::getline(file, line))
+  {
+    ++number;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format")
+    {
+      std::string format;
+      words >> format;
+      ascii = format == "ascii";
+    }
+    else if (keyword == "element")
+    {
+      closeElement();
+      std::string name;
+      std::string count;
+      words >> name >> count;
+      char * end = nullptr;
+      elementCount = std::strtod(count.c_str(), &end);
+      if (end == count.c_str() || *end != '\0' || !(elementCount >= 0.0) || elementCount > 4e9)
+      {
+        fail("element '" + name + "' count '" + count.substr(0, 40) + "' is not a count");
+      }
+      elements += elementCount;
+    }
+    else if (keyword == "property")
+    {
+      std::string type;
+      words >> type;
+      if (type == "list")
+      {
+        words >> type; // the count's type: each entry holds at least its count
+      }
+      const auto size = sizes.find(type);
+      elementBytes += size == sizes.end() ? 1.0 : double(size->second);
+    }
+    else if (keyword == "end_header")
+    {
+      closeElement();
+      ended = true;
+      break;
+    }
+  }
+  if (!ended)
+  {
+    throw InputError(path + ": the PLY header has no end_header line");
+  }
+  const std::streamoff body = std::streamoff(file.tellg());
+  std::error_code error;
+  const double bytes = double(std::filesystem::file_size(path, error)) - double(body);
+  if (error)
+  {
+    return;
+  }
+  if (ascii)
+  {
+    double lines = 0.0;
+    while (std::getline(file, line) && lines < elements)
+    {
+      lines += line.find_first_not_of(" \t\r") != std::string::npos;
+    }
+    if (lines < elements)
+    {
+      throw InputError(path + ": the header declares " + std::to_string(std::uint64_t(elements)) +
+                       " elements but the file holds " + std::to_string(std::uint64_t(lines)) +
+                       " lines after it (truncated?)");
+    }
+  }
+  else if (bytes < minimumBytes)
+  {
+    throw InputError(path + ": the header declares at least " + std::to_string(std::uint64_t(minimumBytes)) +
+                     " bytes of data but the file holds " + std::to_string(std::uint64_t(std::max(bytes, 0.0))) +
+                     " (truncated?)");
+  }
+}
+
 /** Runs `reader` on `path`, throwing InputError with VTK's own message on failure. */
 template <typename TReader>
 vtkSmartPointer<vtkPolyData>
@@ -240,6 +351,7 @@ ReadPolyData(const std::string & path, SurfaceFormat format)
       {
         throw InputError(path + ": not a PLY file (it does not begin with a 'ply' header)");
       }
+      CheckPLYSize(path);
       const auto reader = vtkSmartPointer<vtkPLYReader>::New();
       return RunReader(reader.Get(), path, messages);
     }
@@ -494,7 +606,10 @@ WriteText(const std::string & temporaryPath,
 class TemporaryFile
 {
 public:
-  explicit TemporaryFile(std::filesystem::path path) : m_Path(std::move(path)) {}
+  explicit TemporaryFile(std::filesystem::path path) : m_Path(std::move(path))
+  {
+    RegisterTemporaryFile(m_Path.string());
+  }
   ~TemporaryFile()
   {
     if (!m_Kept)
@@ -502,6 +617,7 @@ public:
       std::error_code ignored;
       std::filesystem::remove(m_Path, ignored);
     }
+    UnregisterTemporaryFile(m_Path.string());
   }
   TemporaryFile(const TemporaryFile &) = delete;
   TemporaryFile &
@@ -593,6 +709,28 @@ WriteSurface(const std::string & path, const TriangleSurface & surface)
       writer->SetHeaderTypeToUInt64();
       RunWriter(writer.Get(), ToPolyData(surface, true), temporaryPath, path);
       break;
+    }
+  }
+  // VTK's writers report a full disk at most as a console message: the file is measured before it replaces anything.
+  const auto bytes = std::filesystem::file_size(temporary.Path(), error);
+  const double triangles = double(surface.Triangles.rows());
+  const double minimum = format == SurfaceFormat::STL   ? 84.0 + 50.0 * triangles
+                         : format == SurfaceFormat::VTP ? 12.0 * double(surface.Vertices.rows()) + 24.0 * triangles
+                                                        : 1.0;
+  if (error || double(bytes) < minimum)
+  {
+    throw InputError(path + ": writing failed: the file holds " + std::to_string(error ? 0 : bytes) +
+                     " bytes where at least " + std::to_string(std::uint64_t(minimum)) + " are needed (disk full?)");
+  }
+  if (format == SurfaceFormat::PLY)
+  {
+    try
+    {
+      CheckPLYSize(temporaryPath);
+    }
+    catch (const InputError &)
+    {
+      throw InputError(path + ": writing failed: the file is shorter than its header declares (disk full?)");
     }
   }
   std::filesystem::rename(temporary.Path(), target, error);

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string_view>
 #include <vector>
@@ -185,6 +186,15 @@ ReadOFF(const std::string & path)
   if (faceCount == 0)
   {
     throw InputError(lines.Where() + "the file has no faces, so no triangles");
+  }
+  // Nothing is allocated for counts the file cannot hold: every vertex and face takes more than a byte.
+  std::error_code sizeError;
+  const auto bytes = std::filesystem::file_size(path, sizeError);
+  if (!sizeError && double(vertexCount) + double(faceCount) > double(bytes))
+  {
+    throw InputError(lines.Where() + "the counts declare " + std::to_string(vertexCount) + " vertices and " +
+                     std::to_string(faceCount) + " faces, more than the file's " + std::to_string(bytes) +
+                     " bytes can hold (truncated?)");
   }
 
   TriangleSurface surface;
