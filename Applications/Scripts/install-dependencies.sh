@@ -9,8 +9,8 @@ packages=(
   cmake ninja-build g++ ccache pkg-config clang-format python3
   # Core and the command line
   libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang with its sanitizer and libFuzzer runtimes for the sanitizer stage (Testing/Sanitizers)
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # Registration (ITK 5.2; FFTW and the GDCM tools keep ITK's CMake configuration quiet and complete)
   libinsighttoolkit5-dev libfftw3-dev libgdcm-tools
   # Visualization (VTK 9.1) and headless rendering

@@ -1,0 +1,42 @@
+#pragma once
+
+// libFuzzer targets read files, as the parsers do: each input is written to a file of the target's own (per-process)
+// name with the extension that selects the format, and the reader runs on it. An InputError is the expected answer to
+// a bad file; anything else (another exception, a crash, a sanitizer report, a hang) is a finding.
+#include "ffInputError.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+namespace foldfree::fuzzing
+{
+
+/** Writes `size` bytes to a file named after this process with `extension`, and returns its path. */
+inline std::string
+WriteInput(const std::uint8_t * data, std::size_t size, const std::string & extension)
+{
+  const std::string path = "/tmp/foldfree-fuzz-" + std::to_string(::getpid()) + extension;
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file.write(reinterpret_cast<const char *>(data), std::streamsize(size));
+  return path;
+}
+
+/** Runs `read` and accepts an InputError as its answer. */
+template <typename TRead>
+void
+ExpectAnswer(TRead && read)
+{
+  try
+  {
+    read();
+  }
+  catch (const InputError &)
+  {
+  }
+}
+
+} // namespace foldfree::fuzzing
