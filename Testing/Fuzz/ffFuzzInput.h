@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -19,7 +20,8 @@ namespace foldfree::fuzzing
 inline std::string
 WriteInput(const std::uint8_t * data, std::size_t size, const std::string & extension)
 {
-  const std::string path = "/tmp/foldfree-fuzz-" + std::to_string(::getpid()) + extension;
+  static const std::string folder = std::filesystem::temp_directory_path().string(); // $TMPDIR or /tmp
+  const std::string path = folder + "/foldfree-fuzz-" + std::to_string(::getpid()) + extension;
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   file.write(reinterpret_cast<const char *>(data), std::streamsize(size));
   return path;
