@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <numeric>
@@ -713,14 +714,22 @@ WriteSurface(const std::string & path, const TriangleSurface & surface)
   }
   // VTK's writers report a full disk at most as a console message: the file is measured before it replaces anything.
   const auto bytes = std::filesystem::file_size(temporary.Path(), error);
-  const double triangles = double(surface.Triangles.rows());
-  const double minimum = format == SurfaceFormat::STL   ? 84.0 + 50.0 * triangles
-                         : format == SurfaceFormat::VTP ? 12.0 * double(surface.Vertices.rows()) + 24.0 * triangles
-                                                        : 1.0;
+  // Binary STL has a fixed size; a VTK XML file (zlib-compressed data) must end with its closing tag.
+  const double minimum = format == SurfaceFormat::STL ? 84.0 + 50.0 * double(surface.Triangles.rows()) : 1.0;
   if (error || double(bytes) < minimum)
   {
     throw InputError(path + ": writing failed: the file holds " + std::to_string(error ? 0 : bytes) +
                      " bytes where at least " + std::to_string(std::uint64_t(minimum)) + " are needed (disk full?)");
+  }
+  if (format == SurfaceFormat::VTP)
+  {
+    std::ifstream written(temporaryPath, std::ios::binary);
+    written.seekg(-32, std::ios::end);
+    const std::string tail((std::istreambuf_iterator<char>(written)), std::istreambuf_iterator<char>());
+    if (tail.find("</VTKFile>") == std::string::npos)
+    {
+      throw InputError(path + ": writing failed: the file ends before its closing </VTKFile> tag (disk full?)");
+    }
   }
   if (format == SurfaceFormat::PLY)
   {
