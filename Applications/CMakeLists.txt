@@ -14,9 +14,6 @@ if(FOLDFREE_MODULE_Registration)
     src/ffTransformPointsCommand.cxx
     src/ffJacobianCommand.cxx)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Registration)
-  # zlib: the image reader counts a .nii.gz file's bytes itself (ITK reads a truncated one without a word).
-  find_package(ZLIB REQUIRED)
-  target_link_libraries(FoldFreeApplications PRIVATE ZLIB::ZLIB)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_REGISTRATION)
 endif()
 # isosurface reads images with ITK and hands them to the Visualization module.

@@ -4,6 +4,7 @@
 // outputs go to staged paths (ffCommand.h StagedOutputs).
 #include "ffCompositeMap.h"
 #include "ffImageCommandSupport.h"
+#include "ffImageFileChecks.h"
 #include "ffImageVoxelCentres.h"
 #include "ffFileExtension.h"
 #include "ffInputError.h"
@@ -42,11 +43,10 @@ ITKErrorMessage(const itk::ExceptionObject & error)
 itk::ImageIOBase::Pointer
 ReadImageHeader(const std::string & path, const std::string & option);
 
-/** Throws InputError naming `option` and `path` when a NIfTI file (.nii, .nii.gz) holds fewer bytes than its header
- * declares, or a NaN or infinite floating-point value (naming the first voxel): ITK's reader fills the missing voxels
- * with 0 and sets non-finite values to 0, and reports success. Other formats are left to ITK. */
-void
-CheckImageDataComplete(const std::string & path, const std::string & option);
+/** CheckImageDataComplete (ffImageFileChecks.h) once per file and version: a file already checked unchanged in this
+ * process is not read again. Returns whether every value was checked for finiteness. */
+bool
+CheckImageDataCompleteOnce(const std::string & path, const std::string & option);
 
 /** Throws InputError naming `finalPath` when the image written to `stagedPath` is incomplete: ITK's NIfTI, MetaImage
  * and PNG writers report a full disk on the console at most, and leave a truncated file. NIfTI (decompressed), raw
@@ -76,7 +76,7 @@ ReadImage(const std::string & path, const std::string & option)
   {
     throw InputError(option + " '" + path + "': is a folder, not an image file");
   }
-  CheckImageDataComplete(path, option);
+  CheckImageDataCompleteOnce(path, option);
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(path);
   try
@@ -89,6 +89,7 @@ ReadImage(const std::string & path, const std::string & option)
   }
   typename TImage::Pointer image = reader->GetOutput();
   using PixelType = typename TImage::PixelType;
+  // Every format, NIfTI included: converting to the pixel type can overflow a finite value (1e300 read as float).
   if constexpr (detail::IsFloatingPixel<PixelType>::value)
   {
     itk::ImageRegionConstIterator<TImage> it(image, image->GetBufferedRegion());

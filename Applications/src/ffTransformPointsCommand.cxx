@@ -1,5 +1,6 @@
 // foldfree transform-points: maps landmark/point files through a map saved by `foldfree warp --transform`.
 #include "ffTransformPointsCommand.h"
+#include "ffFileExtension.h"
 #include "ffCommand.h"
 #include "ffCompositeMapJSON.h"
 #include "ffImageCommandSupport.h"
@@ -41,31 +42,16 @@ enum class PointFormat
   LPSOnly // .csv, .txt, .pts
 };
 
-std::string
-LowerCase(std::string text)
-{
-  std::transform(
-    text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
-
-bool
-EndsWith(const std::string & text, const std::string & suffix)
-{
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 /** The output's format family from its extension (as ReadLandmarkSet/WriteLandmarkSet decide it), checked before any
  * work so that an unsupported extension fails at once. */
 PointFormat
 OutputFormat(const std::string & path)
 {
-  const std::string name = LowerCase(std::filesystem::path(path).filename().string());
-  if (EndsWith(name, ".mrk.json") || EndsWith(name, ".fcsv"))
+  if (HasExtension(path, ".mrk.json") || HasExtension(path, ".fcsv"))
   {
     return PointFormat::Slicer;
   }
-  if (EndsWith(name, ".csv") || EndsWith(name, ".txt") || EndsWith(name, ".pts"))
+  if (HasExtension(path, ".csv") || HasExtension(path, ".txt") || HasExtension(path, ".pts"))
   {
     return PointFormat::LPSOnly;
   }

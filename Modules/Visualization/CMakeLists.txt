@@ -2,10 +2,11 @@
 # headers hold Eigen types only), and only the files that need it include it: ffSurfaceIO.cxx (readers, writers) and
 # ffVolumeSurface.cxx (flying edges, smoothing), ffSurfaceRendering.cxx (offscreen OpenGL pictures),
 # ffTexturedSurfaceRendering.cxx (texture-mapped pictures, texture files) and ffSliceImage.cxx (PNG slices). The .off
-# format and the surface checks are plain C++.
+# and .ply formats and the surface checks are plain C++.
 find_package(X11 REQUIRED)
 add_library(FoldFreeVisualization
   src/ffSurfaceTextFiles.cxx
+  src/ffPLYFile.cxx
   src/ffSurfaceIO.cxx
   src/ffSurfaceValidation.cxx
   src/ffTrianglePairIntersection.cxx

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 
 #include <unistd.h>
@@ -25,6 +26,18 @@ WriteInput(const std::uint8_t * data, std::size_t size, const std::string & exte
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   file.write(reinterpret_cast<const char *>(data), std::streamsize(size));
   return path;
+}
+
+/** Writes all bytes but the first to a file whose extension the first byte picks from `extensions` (so one target
+ * fuzzes every format a reader chooses by name), and returns its path; "" for an empty input. */
+inline std::string
+WriteInputNamedByFirstByte(const std::uint8_t * data, std::size_t size, std::initializer_list<const char *> extensions)
+{
+  if (size == 0)
+  {
+    return {};
+  }
+  return WriteInput(data + 1, size - 1, *(extensions.begin() + data[0] % extensions.size()));
 }
 
 /** Runs `read` and accepts an InputError as its answer. */

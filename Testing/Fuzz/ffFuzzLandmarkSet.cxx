@@ -6,13 +6,12 @@
 extern "C" int
 LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
 {
-  if (size == 0)
+  const std::string path =
+    foldfree::fuzzing::WriteInputNamedByFirstByte(data, size, { ".fcsv", ".mrk.json", ".csv", ".pts", ".txt" });
+  if (!path.empty())
   {
-    return 0;
+    foldfree::fuzzing::ExpectAnswer([&] { foldfree::ReadLandmarkSet(path); });
+    foldfree::fuzzing::ExpectAnswer([&] { foldfree::ReadLandmarkPairs(path, path); });
   }
-  static const char * const extensions[] = { ".fcsv", ".mrk.json", ".csv", ".pts", ".txt" };
-  const std::string path = foldfree::fuzzing::WriteInput(data + 1, size - 1, extensions[data[0] % 5]);
-  foldfree::fuzzing::ExpectAnswer([&] { foldfree::ReadLandmarkSet(path); });
-  foldfree::fuzzing::ExpectAnswer([&] { foldfree::ReadLandmarkPairs(path, path); });
   return 0;
 }

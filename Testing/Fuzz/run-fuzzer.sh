@@ -3,16 +3,22 @@
 # statistics (executions, coverage). A crash, a sanitizer report, a leak, a timeout or an uncaught exception fails it.
 # Usage: run-fuzzer.sh FUZZER WORK_FOLDER SECONDS SEED_FOLDER...
 set -euo pipefail
-fuzzer="$1"
-work="$2"
+here="$(dirname "$(realpath "${BASH_SOURCE[0]}")")"
+fuzzer="$(realpath "$1")"
+work="$(realpath -m "$2")"
 seconds="$3"
 shift 3
+seeds=()
+for seed in "$@"; do
+  seeds+=("$(realpath "${seed}")")
+done
 rm -rf "${work}"
 mkdir -p "${work}/corpus" "${work}/artifacts"
 cd "${work}"
 status=0
-"${fuzzer}" -max_total_time="${seconds}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-  -artifact_prefix="${work}/artifacts/" "${work}/corpus" "$@" > "${work}/log.txt" 2>&1 || status=$?
+LSAN_OPTIONS="suppressions=${here}/lsan-suppressions.txt${LSAN_OPTIONS:+:${LSAN_OPTIONS}}" \
+  "${fuzzer}" -max_total_time="${seconds}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  -artifact_prefix="${work}/artifacts/" "${work}/corpus" "${seeds[@]}" > "${work}/log.txt" 2>&1 || status=$?
 grep -E "^(#[0-9]+[[:space:]]+DONE|stat::|Done )|ERROR|SUMMARY|deadly|crash-|timeout-|leak-" "${work}/log.txt" | tail -25 || true
 if [[ ${status} -ne 0 ]]; then
   tail -60 "${work}/log.txt"

@@ -26,11 +26,16 @@ ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1
   ctest --test-dir "${prefix}-sanitizers" --output-on-failure -j2 -E "Colin27|HardCases|RandomCases|FieldEqualsTransformAndReappliesThroughITK|Style"
 
 echo "== fuzzers: ${prefix}-fuzzers, ${seconds} s each"
+# The file readers of the mesh and 2-D modules too (VTK, TetGen, CGAL compile under clang); only the fuzz targets and
+# what they link are built.
+targets="$(sed -n 's/^foldfree_fuzz_target(\([A-Za-z]*\) .*$/\1/p' "${checkout}/Testing/Fuzz/targets.txt")"
 CC=clang CXX=clang++ cmake -S "${checkout}" -B "${prefix}-fuzzers" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS="${sanitize}" -DCMAKE_CXX_FLAGS="${sanitize} -fsanitize=fuzzer-no-link" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DBUILD_TESTING=OFF -DFOLDFREE_BUILD_FUZZERS=ON "${only_core_and_registration[@]}" > /dev/null
-cmake --build "${prefix}-fuzzers"
+  -DBUILD_TESTING=OFF -DFOLDFREE_BUILD_FUZZERS=ON -DFOLDFREE_MODULE_Sparse=OFF -DFOLDFREE_MODULE_MeshProcessing=OFF \
+  -DFOLDFREE_BUILD_APPLICATIONS=OFF -DFOLDFREE_BUILD_BENCHMARKS=OFF > /dev/null
+# shellcheck disable=SC2086
+cmake --build "${prefix}-fuzzers" --target ${targets}
 while read -r fuzzer seeds; do
   echo "-- ${fuzzer}"
   bash "${checkout}/Testing/Fuzz/run-fuzzer.sh" "${prefix}-fuzzers/bin/${fuzzer}" "${prefix}-fuzzers/Fuzz/${fuzzer}" \

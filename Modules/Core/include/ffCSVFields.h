@@ -1,13 +1,69 @@
 #pragma once
 
 // The comma-separated text of the landmark and constraint tables: fields trimmed of blanks, quotes removed.
+#include <filesystem>
+#include <fstream>
 #include <istream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace foldfree
 {
+
+/** `text` as its lines mean it: a UTF-8 byte order mark (spreadsheet programs begin CSV files with one) is dropped,
+ * and CR LF (Windows) and a lone CR (classic Mac OS, some spreadsheet exports) end a line as LF does. */
+inline std::string
+NormalizeTableText(const std::string & text)
+{
+  const std::size_t start = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  std::string normalized;
+  normalized.reserve(text.size() - start);
+  for (std::size_t i = start; i < text.size(); ++i)
+  {
+    if (text[i] != '\r')
+    {
+      normalized += text[i];
+    }
+    else if (i + 1 == text.size() || text[i + 1] != '\n')
+    {
+      normalized += '\n';
+    }
+  }
+  return normalized;
+}
+
+/** Reads the table file `path` whole into `text` (NormalizeTableText). Returns what is wrong, or "": "no such file",
+ * "is a folder, not a file", "cannot be read (permissions?)". */
+inline std::string
+ReadTableFile(const std::string & path, std::string & text)
+{
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status))
+  {
+    return "no such file";
+  }
+  if (std::filesystem::is_directory(status))
+  {
+    return "is a folder, not a file";
+  }
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream contents;
+  if (!file || !(contents << file.rdbuf()) || file.bad())
+  {
+    // An empty file reads no characters, which sets failbit on `contents`: it is a file without rows, not unreadable.
+    if (file && std::filesystem::file_size(path, error) == 0)
+    {
+      text.clear();
+      return {};
+    }
+    return "cannot be read (permissions?)";
+  }
+  text = NormalizeTableText(contents.str());
+  return {};
+}
 
 /** `text` without leading and trailing blanks (space, tab, CR), and without one pair of surrounding double quotes. */
 inline std::string

@@ -22,11 +22,13 @@ constexpr const char * Axes[] = { "x", "y", "z" };
 LandmarkPairTable
 ReadLandmarkPairTable(const std::string & path)
 {
-  std::ifstream file(path);
-  if (!file)
+  std::string contents;
+  const std::string unreadable = ReadTableFile(path, contents);
+  if (!unreadable.empty())
   {
-    throw InputError("cannot read landmark file '" + path + "': it does not exist or is not readable");
+    throw InputError("landmark file '" + path + "': " + unreadable);
   }
+  std::istringstream file(contents);
   const auto fail = [&](std::size_t line, const std::string & what)
   {
     std::ostringstream message;

@@ -1,4 +1,5 @@
 #include "ffLandmarkPairTable.h"
+#include "ffCSVFields.h"
 #include "ffInputError.h"
 
 #include "ffTestingHelpers.h"
@@ -112,4 +113,35 @@ TEST(LandmarkPairTable, WritingToAMissingFolderFailsWithoutPartialOutput)
   const std::string path = (directory / "no-such-folder" / "pairs.csv").string();
   EXPECT_THROW(foldfree::WriteLandmarkPairTable(path, table), foldfree::InputError);
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(TableText, DropsTheByteOrderMarkAndEndsLinesAtCRLFAndLoneCR)
+{
+  EXPECT_EQ(foldfree::NormalizeTableText("\xEF\xBB\xBFx,y\r\n1,2\r3,4\n\r\n5,6\r"), "x,y\n1,2\n3,4\n\n5,6\n");
+  EXPECT_EQ(foldfree::NormalizeTableText("\xEF\xBB"), "\xEF\xBB"); // half a mark is data
+  EXPECT_EQ(foldfree::NormalizeTableText(""), "");
+  const auto directory = foldfree::testing::TestOutputDirectory("TableText.Files");
+  std::string text = "unchanged";
+  EXPECT_EQ(foldfree::ReadTableFile((directory / "absent.csv").string(), text), "no such file");
+  EXPECT_EQ(foldfree::ReadTableFile(directory.string(), text), "is a folder, not a file");
+  EXPECT_EQ(text, "unchanged");
+  EXPECT_EQ(foldfree::ReadTableFile(WriteFile(directory / "empty.csv", ""), text), "");
+  EXPECT_EQ(text, "");
+}
+
+TEST(LandmarkPairTable, ReadsSpreadsheetExportsWithAByteOrderMarkAndCROnlyLines)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("LandmarkPairTable.BOM");
+  for (const std::string end : { "\r", "\r\n" })
+  {
+    const std::string path = WriteFile(directory / "pairs.csv",
+                                       "\xEF\xBB\xBF"
+                                       "fixed_x,fixed_y,moving_x,moving_y" +
+                                         end + "1,2,3,4" + end + "5,6,7,8.5" + end);
+    const auto table = foldfree::ReadLandmarkPairTable(path);
+    ASSERT_EQ(table.Fixed.rows(), 2) << "line end " << (end.size() == 1 ? "CR" : "CRLF");
+    EXPECT_EQ(table.Dimension, 2u);
+    EXPECT_EQ(table.Moving.row(1), Eigen::RowVector2d(7, 8.5));
+  }
+  EXPECT_NE(ReadError(directory.string()).find("is a folder"), std::string::npos);
 }

@@ -3,6 +3,7 @@
 #include "ffConstrainedReparameterization.h"
 #include "ffLongestEdgeBisection.h"
 #include "ffStretchMetrics.h"
+#include "ffTextureFiles.h"
 
 #include "ffInputErrorMessage.h"
 #include "ffTestingHelpers.h"
@@ -619,3 +620,16 @@ TEST(TextureMappingInput, NonManifoldClosedOrDisconnectedMeshesAndBadConstraints
             std::string::npos);
 }
 } // namespace
+
+// The constraints CSV of `texmap`, as spreadsheets export it: a byte order mark, lines ended by CR alone.
+TEST(TextureConstraintFile, ReadsAByteOrderMarkAndCROnlyLines)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("TextureConstraintFile.LineEnds");
+  const std::string path = (folder / "c.csv").string();
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBFvertex,u,v\r0,0.25,0.5\r\r7,1,0\r";
+  const foldfree::TextureConstraints constraints = foldfree::ReadTextureConstraints(path);
+  ASSERT_EQ(constraints.Vertices.size(), 2u);
+  EXPECT_EQ(constraints.Vertices[1], 7);
+  EXPECT_EQ(constraints.Targets(1, 0), 1.0);
+  EXPECT_EQ(constraints.Targets(0, 1), 0.5);
+}

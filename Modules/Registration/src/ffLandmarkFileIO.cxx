@@ -1,5 +1,7 @@
 #include "ffLandmarkFileIO.h"
+#include "ffFileExtension.h"
 #include "ffAtomicOutputFile.h"
+#include "ffCSVFields.h"
 #include "ffInputError.h"
 #include "ffLandmarkPairTable.h"
 
@@ -52,13 +54,6 @@ FailAt(const std::string & path, std::size_t line, const std::string & what)
 }
 
 std::string
-Lower(std::string text)
-{
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
-  return text;
-}
-
-std::string
 Trim(const std::string & text)
 {
   const auto first = text.find_first_not_of(" \t\r");
@@ -89,29 +84,22 @@ RethrowNamingPath(const std::string & path, const InputError & error)
   Fail(path, message);
 }
 
-bool
-EndsWith(const std::string & text, const std::string & suffix)
-{
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 FileFormat
 FormatOf(const std::string & path)
 {
-  const std::string name = Lower(std::filesystem::path(path).filename().string());
-  if (EndsWith(name, ".mrk.json"))
+  if (HasExtension(path, ".mrk.json"))
   {
     return FileFormat::SlicerJson;
   }
-  if (EndsWith(name, ".fcsv"))
+  if (HasExtension(path, ".fcsv"))
   {
     return FileFormat::SlicerFcsv;
   }
-  if (EndsWith(name, ".csv") || EndsWith(name, ".txt"))
+  if (HasExtension(path, ".csv") || HasExtension(path, ".txt"))
   {
     return FileFormat::Csv;
   }
-  if (EndsWith(name, ".pts"))
+  if (HasExtension(path, ".pts"))
   {
     return FileFormat::ElastixPts;
   }
@@ -121,29 +109,13 @@ FormatOf(const std::string & path)
 std::string
 ReadWholeFile(const std::string & path)
 {
-  std::error_code ignored;
-  if (std::filesystem::is_directory(path, ignored))
+  std::string text;
+  const std::string unreadable = ReadTableFile(path, text); // the byte order mark and CR line ends dealt with
+  if (!unreadable.empty())
   {
-    Fail(path, "is a folder, not a landmark file");
+    Fail(path, unreadable == "no such file" ? "the landmark file does not exist" : unreadable);
   }
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
-  {
-    Fail(path, "cannot read the landmark file: it does not exist or is not readable");
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad())
-  {
-    Fail(path, "reading the landmark file failed");
-  }
-  std::string contents = text.str();
-  // Spreadsheet programs start CSV files with a UTF-8 byte order mark, which would spoil the first column name.
-  if (contents.compare(0, 3, "\xEF\xBB\xBF") == 0)
-  {
-    contents.erase(0, 3);
-  }
-  return contents;
+  return text;
 }
 
 /** Lines without their end-of-line characters; line i + 1 in messages. */
@@ -262,7 +234,7 @@ HeaderValue(const std::string & line, const std::string & key, std::string & val
   {
     return false;
   }
-  if (Lower(Trim(line.substr(1, equals - 1))) != Lower(key))
+  if (LowerCase(Trim(line.substr(1, equals - 1))) != LowerCase(key))
   {
     return false;
   }
@@ -274,7 +246,7 @@ HeaderValue(const std::string & line, const std::string & key, std::string & val
 CoordinateSystem
 ParseCoordinateSystem(const std::string & what, const std::string & value)
 {
-  const std::string name = Lower(Trim(value));
+  const std::string name = LowerCase(Trim(value));
   if (name == "0" || name == "ras")
   {
     return CoordinateSystem::RAS;
@@ -332,7 +304,7 @@ FindColumns(const std::vector<std::string> & names)
   ColumnLayout layout;
   for (std::size_t c = 0; c < names.size(); ++c)
   {
-    const std::string name = Lower(names[c]);
+    const std::string name = LowerCase(names[c]);
     for (int d = 0; d < 3; ++d)
     {
       if (name == AxisNames[d] && layout.Axis[d] < 0)
@@ -546,7 +518,7 @@ ReadPointCsv(const std::string & path, const std::string & text)
   std::set<std::string> seen;
   for (const std::string & name : header)
   {
-    if (!name.empty() && !seen.insert(Lower(name)).second)
+    if (!name.empty() && !seen.insert(LowerCase(name)).second)
     {
       FailAt(path, headerLine, "column '" + name + "' appears twice in the header");
     }
@@ -658,7 +630,7 @@ ReadElastixPts(const std::string & path, const std::string & text, const ImageGe
     Fail(path, "is empty: no 'point'/'index' line and no landmark points");
   }
   const std::size_t kindLine = significant[0] + 1;
-  const std::string kind = Lower(Trim(lines[significant[0]]));
+  const std::string kind = LowerCase(Trim(lines[significant[0]]));
   if (kind != "point" && kind != "index")
   {
     // elastix itself would assume 'index' here, which silently means voxel indices; make the file say it.

@@ -218,6 +218,34 @@ TEST(LandmarkFileIOCsv, ReadsColumnsInAnyOrder)
   EXPECT_EQ(set.Labels, (std::vector<std::string>{ "a", "b,c" }));
 }
 
+// Spreadsheet exports: a UTF-8 byte order mark, and lines ended by CR alone or CR LF, in every text format.
+TEST(LandmarkFileIOCsv, EveryTextFormatReadsAByteOrderMarkAndCROnlyLines)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIOCsv.LineEnds");
+  const std::vector<std::pair<std::string, std::string>> files = {
+    { "points.csv", "x,y,z\n1,2,3\n-4,-5,-6.5\n" },
+    { "points.txt", "label,x,y,z\na,1,2,3\nb,-4,-5,-6.5\n" },
+    { "points.pts", "point\n2\n1 2 3\n-4 -5 -6.5\n" },
+    { "points.fcsv",
+      "# Markups fiducial file version = 4.11\n# CoordinateSystem = LPS\n"
+      "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID\n"
+      "1,1,2,3,0,0,0,1,1,1,0,a,,\n2,-4,-5,-6.5,0,0,0,1,1,1,0,b,,\n" },
+  };
+  for (const auto & [name, text] : files)
+  {
+    for (const std::string end : { "\r", "\r\n" })
+    {
+      std::string exported = "\xEF\xBB\xBF";
+      for (const char c : text)
+      {
+        exported += c == '\n' ? end : std::string(1, c);
+      }
+      const LandmarkSet set = foldfree::ReadLandmarkSet(WriteFile(directory / name, exported));
+      ExpectPointsNear(set.Points, Rows({ { 1, 2, 3 }, { -4, -5, -6.5 } }), 0.0);
+    }
+  }
+}
+
 TEST(LandmarkFileIORoundTrip, EveryFormatReproducesPointsAndLabels)
 {
   const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIORoundTrip.Formats");

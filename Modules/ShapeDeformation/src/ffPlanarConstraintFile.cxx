@@ -19,11 +19,13 @@ ReadPlanarConstraints(const std::string & path)
 {
   const auto fail = [&path](std::size_t line, const std::string & what)
   { throw InputError(CSVErrorPrefix("constraints file", path, line) + what); };
-  std::ifstream file(path);
-  if (!file || !std::filesystem::is_regular_file(path))
+  std::string contents;
+  const std::string unreadable = ReadTableFile(path, contents);
+  if (!unreadable.empty())
   {
-    fail(0, "cannot read it (missing or not readable)");
+    fail(0, unreadable);
   }
+  std::istringstream file(contents);
   const char * const names[4] = { "x", "y", "target_x", "target_y" };
   std::size_t lineNumber = 0;
   std::vector<std::string> fields;

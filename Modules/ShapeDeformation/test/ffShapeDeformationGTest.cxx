@@ -1,15 +1,18 @@
 // The foldover-free constrained deformation of Sec. 5.2.1 against the local/global baselines of Fig. 5-2/5-3.
 #include "ffFoldoverFreeShapeDeformation.h"
+#include "ffPlanarConstraintFile.h"
 #include "ffShapeTriangulation.h"
 #include "ffTriangleMeshBackwardMap.h"
 
 #include "ffDiskEmbedding.h"
 #include "ffInputError.h"
+#include "ffTestingHelpers.h"
 
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <cstdlib>
 #include <functional>
 #include <iostream>
@@ -392,3 +395,24 @@ TEST(TriangulatePolygons, ASquareWithAHoleIsMeshedInsideOnly)
   EXPECT_THROW(TriangulatePolygons({ outer }, 0.0, "size"), InputError);
 }
 } // namespace
+
+// The constraints CSV of `deform2d`, as spreadsheets export it: a byte order mark, lines ended by CR alone.
+TEST(PlanarConstraintFile, ReadsAByteOrderMarkAndCROnlyLinesAndNamesAFolder)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("PlanarConstraintFile.LineEnds");
+  const std::string path = (folder / "c.csv").string();
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBFx,y,target_x,target_y\r1,2,3,4\r# moved\r5,6,7,8.5\r";
+  const foldfree::PlanarConstraints constraints = foldfree::ReadPlanarConstraints(path);
+  ASSERT_EQ(constraints.Sources.rows(), 2);
+  EXPECT_EQ(constraints.Sources.row(1), Eigen::RowVector2d(5, 6));
+  EXPECT_EQ(constraints.Targets.row(1), Eigen::RowVector2d(7, 8.5));
+  try
+  {
+    foldfree::ReadPlanarConstraints(folder.string());
+    ADD_FAILURE() << "a folder was read";
+  }
+  catch (const foldfree::InputError & error)
+  {
+    EXPECT_NE(std::string(error.what()).find("is a folder, not a file"), std::string::npos) << error.what();
+  }
+}

@@ -13,7 +13,6 @@
 #include <vtkDoubleArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkOBJReader.h>
-#include <vtkPLYReader.h>
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -36,6 +35,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <numeric>
 #include <random>
@@ -49,6 +49,7 @@ namespace
 {
 
 using detail::VTKMessages;
+using detail::VTKOutputCapture;
 
 enum class SurfaceFormat
 {
@@ -211,110 +212,152 @@ CheckOBJText(const std::string & path)
   }
 }
 
-/** vtkPLYReader crashes on a file shorter than its header declares: the header is read here first, and the body
- * must hold at least the declared elements (a line each in ASCII; the fixed-size properties, and each list's count,
- * in binary). */
+/** vtkSTLReader reads a file that begins with "solid" as ASCII and, when that fails, as binary, allocating the
+ * triangle count found at byte 80 whatever the file's size (a damaged ASCII file asked for 16 GB). So an ASCII STL is
+ * checked here against the grammar (solid; facet normal, outer loop, three vertex lines, endloop, endfacet;
+ * endsolid), with finite numbers, and a binary one must hold the 50 bytes of every triangle its count declares. */
 void
-CheckPLYSize(const std::string & path)
+CheckSTLFile(const std::string & path)
 {
   std::ifstream file(path, std::ios::binary);
-  std::string line;
-  std::size_t number = 0;
-  bool ascii = true;
-  double elements = 0.0;
-  double minimumBytes = 0.0;
-  double elementBytes = 0.0;
-  double elementCount = 0.0;
-  const std::map<std::string, int> sizes = { { "char", 1 },  { "uchar", 1 },   { "int8", 1 },   { "uint8", 1 },
-                                             { "short", 2 }, { "ushort", 2 },  { "int16", 2 },  { "uint16", 2 },
-                                             { "int", 4 },   { "uint", 4 },    { "int32", 4 },  { "uint32", 4 },
-                                             { "float", 4 }, { "float32", 4 }, { "double", 8 }, { "float64", 8 } };
-  const auto fail = [&](const std::string & message)
-  { throw InputError(path + " line " + std::to_string(number) + ": " + message); };
-  const auto closeElement = [&]()
-  {
-    minimumBytes += elementBytes * elementCount;
-    elementBytes = 0.0;
-  };
-  bool ended = false;
-  while (std::getline(file, line))
-  {
-    ++number;
-    if (!line.empty() && line.back() == '\r')
-    {
-      line.pop_back();
-    }
-    std::istringstream words(line);
-    std::string keyword;
-    words >> keyword;
-    if (keyword == "format")
-    {
-      std::string format;
-      words >> format;
-      ascii = format == "ascii";
-    }
-    else if (keyword == "element")
-    {
-      closeElement();
-      std::string name;
-      std::string count;
-      words >> name >> count;
-      char * end = nullptr;
-      elementCount = std::strtod(count.c_str(), &end);
-      if (end == count.c_str() || *end != '\0' || !(elementCount >= 0.0) || elementCount > 4e9)
-      {
-        fail("element '" + name + "' count '" + count.substr(0, 40) + "' is not a count");
-      }
-      elements += elementCount;
-    }
-    else if (keyword == "property")
-    {
-      std::string type;
-      words >> type;
-      if (type == "list")
-      {
-        words >> type; // the count's type: each entry holds at least its count
-      }
-      const auto size = sizes.find(type);
-      elementBytes += size == sizes.end() ? 1.0 : double(size->second);
-    }
-    else if (keyword == "end_header")
-    {
-      closeElement();
-      ended = true;
-      break;
-    }
-  }
-  if (!ended)
-  {
-    throw InputError(path + ": the PLY header has no end_header line");
-  }
-  const std::streamoff body = std::streamoff(file.tellg());
   std::error_code error;
-  const double bytes = double(std::filesystem::file_size(path, error)) - double(body);
-  if (error)
+  const auto bytes = std::filesystem::file_size(path, error);
+  unsigned char head[84] = {};
+  file.read(reinterpret_cast<char *>(head), sizeof(head));
+  const bool counted = !error && bytes >= 84 && file.gcount() == 84;
+  const std::uint64_t triangles = std::uint64_t(head[80]) | std::uint64_t(head[81]) << 8 |
+                                  std::uint64_t(head[82]) << 16 | std::uint64_t(head[83]) << 24;
+  // Some exporters begin a binary file's header with "solid" too: its size then tells.
+  if (counted && 84 + 50 * triangles == bytes)
   {
     return;
   }
-  if (ascii)
+  file.clear();
+  file.seekg(0);
+  std::string line;
+  std::getline(file, line);
+  std::string first;
+  std::istringstream(line) >> first;
+  if (LowerCase(first) != "solid")
   {
-    double lines = 0.0;
-    while (std::getline(file, line) && lines < elements)
+    if (!counted)
     {
-      lines += line.find_first_not_of(" \t\r") != std::string::npos;
+      throw InputError(path + ": a binary STL file holds an 80-byte header and a triangle count: this one has " +
+                       std::to_string(error ? 0 : bytes) + " bytes (an ASCII STL begins with 'solid')");
     }
-    if (lines < elements)
+    throw InputError(path + ": the binary STL declares " + std::to_string(triangles) + " triangles but holds " +
+                     std::to_string(bytes - 84) + " bytes after its header, not 50 per triangle (truncated?)");
+  }
+  // The ASCII grammar, one keyword per line; `expected` is the state of the grammar.
+  enum class Expect
+  {
+    SolidOrEnd,
+    FacetOrEndSolid,
+    OuterLoop,
+    Vertex,
+    EndLoop,
+    EndFacet
+  };
+  Expect expected = Expect::FacetOrEndSolid;
+  int vertices = 0;
+  std::size_t number = 1;
+  const auto fail = [&](const std::string & message)
+  { throw InputError(path + " line " + std::to_string(number) + ": " + message); };
+  const auto numbers = [&](std::istringstream & words, int count, const std::string & what)
+  {
+    for (int i = 0; i < count; ++i)
     {
-      throw InputError(path + ": the header declares " + std::to_string(std::uint64_t(elements)) +
-                       " elements but the file holds " + std::to_string(std::uint64_t(lines)) +
-                       " lines after it (truncated?)");
+      std::string word;
+      words >> word;
+      char * end = nullptr;
+      const double value = std::strtod(word.c_str(), &end);
+      if (word.empty() || *end != '\0' || !std::isfinite(value))
+      {
+        fail(what + " needs " + std::to_string(count) + " finite numbers ('" + word.substr(0, 40) + "')");
+      }
+    }
+    std::string extra;
+    if (words >> extra)
+    {
+      fail("unexpected '" + extra.substr(0, 40) + "' after the " + what);
+    }
+  };
+  while (std::getline(file, line))
+  {
+    ++number;
+    if (std::any_of(line.begin(), line.end(), [](char c) { return c == '\0'; }))
+    {
+      fail("a NUL byte in an ASCII STL file (a binary STL must not begin with 'solid')");
+    }
+    std::istringstream words(line);
+    std::string keyword;
+    if (!(words >> keyword))
+    {
+      continue;
+    }
+    keyword = LowerCase(keyword);
+    std::string second;
+    switch (expected)
+    {
+      case Expect::SolidOrEnd:
+        if (keyword != "solid")
+        {
+          fail("expected 'solid', found '" + keyword.substr(0, 40) + "'");
+        }
+        expected = Expect::FacetOrEndSolid;
+        break;
+      case Expect::FacetOrEndSolid:
+        if (keyword == "endsolid")
+        {
+          expected = Expect::SolidOrEnd;
+          break;
+        }
+        if (keyword == "color")
+        {
+          break;
+        }
+        if (keyword != "facet" || !(words >> second) || LowerCase(second) != "normal")
+        {
+          fail("expected 'facet normal NX NY NZ' or 'endsolid', found '" + keyword.substr(0, 40) + "'");
+        }
+        numbers(words, 3, "facet normal");
+        expected = Expect::OuterLoop;
+        break;
+      case Expect::OuterLoop:
+        if (keyword != "outer" || !(words >> second) || LowerCase(second) != "loop")
+        {
+          fail("expected 'outer loop', found '" + keyword.substr(0, 40) + "'");
+        }
+        expected = Expect::Vertex;
+        vertices = 0;
+        break;
+      case Expect::Vertex:
+        if (keyword != "vertex")
+        {
+          fail("expected 'vertex X Y Z' (3 per facet), found '" + keyword.substr(0, 40) + "'");
+        }
+        numbers(words, 3, "vertex");
+        expected = ++vertices == 3 ? Expect::EndLoop : Expect::Vertex;
+        break;
+      case Expect::EndLoop:
+        if (keyword != "endloop")
+        {
+          fail("expected 'endloop' after 3 vertices, found '" + keyword.substr(0, 40) + "'");
+        }
+        expected = Expect::EndFacet;
+        break;
+      case Expect::EndFacet:
+        if (keyword != "endfacet")
+        {
+          fail("expected 'endfacet', found '" + keyword.substr(0, 40) + "'");
+        }
+        expected = Expect::FacetOrEndSolid;
+        break;
     }
   }
-  else if (bytes < minimumBytes)
+  if (expected != Expect::SolidOrEnd)
   {
-    throw InputError(path + ": the header declares at least " + std::to_string(std::uint64_t(minimumBytes)) +
-                     " bytes of data but the file holds " + std::to_string(std::uint64_t(std::max(bytes, 0.0))) +
-                     " (truncated?)");
+    throw InputError(path + ": the ASCII STL ends before its 'endsolid' (truncated?)");
   }
 }
 
@@ -325,10 +368,15 @@ RunReader(TReader * reader, const std::string & path, VTKMessages * messages)
 {
   messages->Watch(reader);
   reader->SetFileName(path.c_str());
+  const VTKOutputCapture capture;
   reader->Update();
-  if (messages->Failed())
+  if (messages->Failed() || !capture.Errors().empty())
   {
-    throw InputError(path + ": " + messages->Summary());
+    // The reader's own words first; the errors of the objects inside it often say what it did not.
+    const std::string inner = capture.Errors().empty() ? std::string() : capture.Errors().front();
+    throw InputError(path + ": " +
+                     (messages->Empty() ? (inner.empty() ? messages->Summary() : inner)
+                                        : messages->Summary() + (inner.empty() ? "" : "; " + inner)));
   }
   return reader->GetOutput();
 }
@@ -341,19 +389,10 @@ ReadPolyData(const std::string & path, SurfaceFormat format)
   {
     case SurfaceFormat::STL:
     {
+      CheckSTLFile(path);
       const auto reader = vtkSmartPointer<vtkSTLReader>::New();
       reader->MergingOn();
       reader->ScalarTagsOff();
-      return RunReader(reader.Get(), path, messages);
-    }
-    case SurfaceFormat::PLY:
-    {
-      if (!vtkPLYReader::CanReadFile(path.c_str()))
-      {
-        throw InputError(path + ": not a PLY file (it does not begin with a 'ply' header)");
-      }
-      CheckPLYSize(path);
-      const auto reader = vtkSmartPointer<vtkPLYReader>::New();
       return RunReader(reader.Get(), path, messages);
     }
     case SurfaceFormat::OBJ:
@@ -370,7 +409,8 @@ ReadPolyData(const std::string & path, SurfaceFormat format)
       return RunReader(reader.Get(), path, messages);
     }
     case SurfaceFormat::OFF:
-      break;
+    case SurfaceFormat::PLY:
+      break; // read by FoldFree's own readers
   }
   throw InputError(path + ": no VTK reader for this format");
 }
@@ -647,8 +687,9 @@ ReadSurface(const std::string & path)
 {
   const SurfaceFormat format = FormatOf(path);
   CheckReadable(path);
-  TriangleSurface surface = format == SurfaceFormat::OFF
-                              ? detail::ReadOFF(path)
+  TriangleSurface surface = format == SurfaceFormat::OFF ? detail::ReadOFF(path)
+                            : format == SurfaceFormat::PLY
+                              ? detail::ReadPLY(path)
                               : FromPolyData(ReadPolyData(path, format), path, format == SurfaceFormat::VTP);
   detail::ValidateSurfaceGeometry(surface, path);
   return surface;
@@ -735,11 +776,15 @@ WriteSurface(const std::string & path, const TriangleSurface & surface)
   {
     try
     {
-      CheckPLYSize(temporaryPath);
+      const TriangleSurface written = detail::ReadPLY(temporaryPath);
+      if (written.Vertices.rows() != surface.Vertices.rows() || written.Triangles.rows() != surface.Triangles.rows())
+      {
+        throw InputError("it reads back with other counts");
+      }
     }
     catch (const InputError &)
     {
-      throw InputError(path + ": writing failed: the file is shorter than its header declares (disk full?)");
+      throw InputError(path + ": writing failed: the file does not read back whole (disk full?)");
     }
   }
   std::filesystem::rename(temporary.Path(), target, error);

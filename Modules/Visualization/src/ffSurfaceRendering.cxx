@@ -1,6 +1,7 @@
 // Offscreen OpenGL pictures of surfaces (declared in ffSurfaceRendering.h). VTK's X render window aborts the process
 // when it cannot reach an X server, so CanRenderOffscreen asks Xlib first and nothing here makes a window before it
 // has said yes.
+#include "ffFileExtension.h"
 #include "ffInputError.h"
 #include "ffSurfaceRendering.h"
 
@@ -304,9 +305,7 @@ ScreenRightDirection(CameraPreset preset)
 CameraPreset
 ParseCameraPreset(const std::string & text, const std::string & option)
 {
-  std::string lower = text;
-  std::transform(
-    lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string lower = LowerCase(text);
   static const std::map<std::string, CameraPreset> presets{
     { "anterior", CameraPreset::Anterior }, { "posterior", CameraPreset::Posterior },
     { "left", CameraPreset::Left },         { "right", CameraPreset::Right },

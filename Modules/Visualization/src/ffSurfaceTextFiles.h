@@ -16,6 +16,14 @@ namespace foldfree::detail
 TriangleSurface
 ReadOFF(const std::string & path);
 
+/** Reads a PLY surface (ASCII, binary little- or big-endian) by hand, as vtkPLYReader crashes on malformed files: the
+ * header against the PLY grammar, a `vertex` element with properties x, y, z (any numeric type; other properties
+ * skipped), a `face` element with the integer list `vertex_indices` (or `vertex_index`) of three corners each, other
+ * elements skipped. Every count is bounded by the file's size before anything is allocated. Throws InputError
+ * beginning with `path`, naming the line (ASCII) and the 1-based element. */
+TriangleSurface
+ReadPLY(const std::string & path);
+
 /** Writes `surface` as OFF with every coordinate in the shortest form that reads back to the same double. */
 void
 WriteOFF(std::ostream & stream, const TriangleSurface & surface);

@@ -3,6 +3,9 @@
 #include <vtkAlgorithm.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
+#include <vtkLogger.h>
+#include <vtkOutputWindow.h>
+#include <vtkSmartPointer.h>
 
 #include <cctype>
 #include <string>
@@ -62,6 +65,13 @@ public:
     return m_Failed;
   }
 
+  /** Whether no message was collected (an executive's bare "returned failure" is not one). */
+  bool
+  Empty() const
+  {
+    return m_Messages.empty();
+  }
+
   std::string
   Summary() const
   {
@@ -73,7 +83,6 @@ public:
     return summary.empty() ? std::string("VTK reported a failure") : summary;
   }
 
-private:
   /** "ERROR: In <VTK source file>, line N\n<Class> (0x...): <message>\n\n" -> "<message>", first line only. */
   static std::string
   Clean(std::string text)
@@ -100,8 +109,84 @@ private:
     return text;
   }
 
+private:
   std::vector<std::string> m_Messages;
   bool m_Failed{ false };
+};
+
+/** \class VTKOutputCapture
+ * \brief For its lifetime, the errors VTK sends to its global output window, from the objects a reader makes inside
+ * itself (vtkXMLDataElement, vtkPoints: no observer can be attached to them), are collected instead of printed with
+ * the objects' addresses, and VTK's logger prints nothing to stderr. A reader that produced any of them has failed,
+ * whatever it returned. It swaps process-wide state (the output window instance, the logger's stderr verbosity), so
+ * it is meant for the single-threaded file reading of the command line; the previous state comes back at its end.
+ */
+class VTKOutputCapture
+{
+public:
+  VTKOutputCapture()
+    : m_Previous(vtkOutputWindow::GetInstance()),
+      m_Verbosity(vtkLogger::GetCurrentVerbosityCutoff()),
+      m_Collector(vtkSmartPointer<Collector>::New())
+  {
+    vtkOutputWindow::SetInstance(m_Collector);
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+  }
+  ~VTKOutputCapture()
+  {
+    vtkOutputWindow::SetInstance(m_Previous);
+    vtkLogger::SetStderrVerbosity(m_Verbosity);
+  }
+  VTKOutputCapture(const VTKOutputCapture &) = delete;
+  VTKOutputCapture &
+  operator=(const VTKOutputCapture &) = delete;
+
+  /** The errors collected so far, cleaned as VTKMessages cleans them. */
+  const std::vector<std::string> &
+  Errors() const
+  {
+    return m_Collector->Errors;
+  }
+
+private:
+  class Collector : public vtkOutputWindow
+  {
+  public:
+    static Collector *
+    New()
+    {
+      auto * collector = new Collector;
+      collector->InitializeObjectBase();
+      return collector;
+    }
+    void
+    DisplayErrorText(const char * text) override
+    {
+      const std::string cleaned = VTKMessages::Clean(text ? text : "");
+      Errors.push_back(cleaned.empty() ? std::string("VTK reported an error") : cleaned);
+    }
+    void
+    DisplayText(const char *) override
+    {
+    }
+    void
+    DisplayWarningText(const char *) override
+    {
+    }
+    void
+    DisplayGenericWarningText(const char *) override
+    {
+    }
+    void
+    DisplayDebugText(const char *) override
+    {
+    }
+    std::vector<std::string> Errors;
+  };
+
+  vtkSmartPointer<vtkOutputWindow> m_Previous;
+  vtkLogger::Verbosity m_Verbosity;
+  vtkSmartPointer<Collector> m_Collector;
 };
 
 } // namespace foldfree::detail

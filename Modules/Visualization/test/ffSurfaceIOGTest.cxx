@@ -357,7 +357,7 @@ TEST(SurfaceIO, RefusesMalformedOFF)
 TEST(SurfaceIO, RefusesWhatIsNotATriangleSurface)
 {
   const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_NotTriangles");
-  ExpectReadError(WriteFile(folder / "quad.ply", TetrahedronPLY("4 1 2 3 0")), { "polygon 3", "4 corners" });
+  ExpectReadError(WriteFile(folder / "quad.ply", TetrahedronPLY("4 1 2 3 0")), { "face 4 has 4 corners", "line 18" });
   ExpectReadError(WriteFile(folder / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"),
                   { "polygon 0", "4 corners" });
   ExpectReadError(WriteFile(folder / "line.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\nl 1 3\n"), { "1 line cell" });
@@ -391,6 +391,109 @@ TEST(SurfaceIO, RefusesOBJValuesThatAreNotNumbersNamingTheLine)
   EXPECT_EQ(slashes.Triangles.rows(), 1);
 }
 
+/** The tetrahedron of TetrahedronPLY as binary PLY, built byte by byte: float x y z, then uchar count and int indices.
+ */
+std::string
+BinaryTetrahedronPLY(bool bigEndian)
+{
+  std::string bytes = std::string("ply\nformat ") + (bigEndian ? "binary_big_endian" : "binary_little_endian") +
+                      " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  const auto append = [&bytes, bigEndian](const void * value, std::size_t size)
+  {
+    std::string raw(static_cast<const char *>(value), size);
+    if (bigEndian)
+    {
+      std::reverse(raw.begin(), raw.end());
+    }
+    bytes += raw;
+  };
+  const float corners[4][3] = { { 0.f, 0.f, 0.f }, { 1.5f, 0.f, 0.f }, { 0.f, -2.25f, 0.f }, { 0.f, 0.f, 3.f } };
+  for (const auto & corner : corners)
+  {
+    for (const float c : corner)
+    {
+      append(&c, 4);
+    }
+  }
+  const std::int32_t faces[4][3] = { { 0, 2, 1 }, { 0, 1, 3 }, { 0, 3, 2 }, { 1, 2, 3 } };
+  for (const auto & face : faces)
+  {
+    bytes += '\3';
+    for (const std::int32_t index : face)
+    {
+      append(&index, 4);
+    }
+  }
+  return bytes;
+}
+
+// vtkPLYReader dereferenced a null pointer on the first two (found by Testing/Fuzz/ffFuzzSurfaceFile), and
+// vtkSTLReader asked for 16 GB on the last ASCII one: FoldFree reads PLY itself and checks STL first.
+TEST(SurfaceIO, RefusesMalformedPLYAndSTLThatCrashedVTK)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_PLYAndSTL");
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n";
+  ExpectReadError(WriteFile(folder / "nul.ply", header + std::string("p\0\0\0roperty float z\n", 20)),
+                  { "line 6", "control character" });
+  const std::string tetrahedron = TetrahedronPLY("3 1 2 3");
+  std::string shortLine = tetrahedron;
+  shortLine.replace(shortLine.find("\n1 0 0\n"), 7, "\n1 0\n");
+  ExpectReadError(WriteFile(folder / "short.ply", shortLine), { "line 12", "vertex 2 holds 2 values, fewer" });
+  ExpectReadError(WriteFile(folder / "long.ply", TetrahedronPLY("3 1 2 3 9")), { "line 18", "face 4 holds 5 values" });
+  ExpectReadError(WriteFile(folder / "range.ply", TetrahedronPLY("3 1 2 7")), { "face 4", "vertex 7", "0..3" });
+  ExpectReadError(WriteFile(folder / "word.ply", TetrahedronPLY("3 1 2 x")), { "line 18", "'x' is not a number" });
+  ExpectReadError(WriteFile(folder / "fraction.ply", TetrahedronPLY("3 1 2 2.5")), { "face 4", "not an integer" });
+  std::string nan = tetrahedron;
+  nan.replace(nan.find("\n0 1 0\n"), 7, "\n0 nan 0\n");
+  ExpectReadError(WriteFile(folder / "nan.ply", nan), { "line 13", "vertex 3", "not a finite number" });
+  std::string huge = tetrahedron;
+  huge.replace(huge.find("element vertex 4"), 16, "element vertex 40000000");
+  ExpectReadError(WriteFile(folder / "huge.ply", huge), { "declares at least", "truncated" });
+  ExpectReadError(WriteFile(folder / "keyword.ply", "ply\nformat ascii 1.0\nelemnt vertex 4\n"),
+                  { "line 3", "'elemnt' is not a PLY header keyword" });
+  ExpectReadError(WriteFile(folder / "property.ply", "ply\nformat ascii 1.0\nproperty float x\n"),
+                  { "line 3", "before any element" });
+  ExpectReadError(WriteFile(folder / "type.ply", header + "property complex z\n"), { "line 6", "PLY types" });
+  ExpectReadError(WriteFile(folder / "noz.ply", header + "end_header\n0 0\n"), { "lacks one of the properties" });
+  ExpectReadError(WriteFile(folder / "noend.ply", header), { "no end_header" });
+
+  // Binary PLY in both byte orders reads back the values written, exactly.
+  for (const bool bigEndian : { false, true })
+  {
+    std::string binary = BinaryTetrahedronPLY(bigEndian);
+    const TriangleSurface read = foldfree::ReadSurface(WriteFile(folder / "binary.ply", binary));
+    ASSERT_EQ(read.Vertices.rows(), 4);
+    ASSERT_EQ(read.Triangles.rows(), 4);
+    EXPECT_EQ(read.Vertices(1, 0), 1.5);
+    EXPECT_EQ(read.Vertices(2, 1), -2.25);
+    EXPECT_EQ(read.Vertices(3, 2), 3.0);
+    EXPECT_EQ(read.Triangles.row(3), Eigen::RowVector3i(1, 2, 3));
+    binary.resize(binary.size() - 3);
+    ExpectReadError(WriteFile(folder / "cut.ply", binary), { "truncated" });
+  }
+
+  // STL: an ASCII file with damaged lines (whose bytes 80-83 read as a triangle count of 0x30303030), a binary file
+  // whose count is larger than its triangles, and a binary file whose header begins with "solid" (it is read).
+  const std::string facet =
+    "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  ExpectReadError(
+    WriteFile(folder / "damaged.stl", "solid t\n" + facet + "facet normal 0 0 1\nouter loop\nvertex 0 ( 0\n"),
+    { "line 11", "vertex needs 3 finite numbers" });
+  ExpectReadError(WriteFile(folder / "noend.stl", "solid t\n" + facet), { "ends before its 'endsolid'" });
+  ExpectReadError(WriteFile(folder / "text.stl", "solid t\n" + facet + "\xaf\xaf\xaf\n"), { "line 9", "expected" });
+  std::string binary(84, '\0');
+  binary[80] = 2; // two triangles declared, one present
+  binary += std::string(50, '\0');
+  ExpectReadError(WriteFile(folder / "short.stl", binary), { "declares 2 triangles", "truncated" });
+  std::string solid = "solid binary" + std::string(72, ' ');
+  solid[80] = 1;
+  solid[81] = solid[82] = solid[83] = 0;
+  const float triangle[12] = { 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0 };
+  solid += std::string(reinterpret_cast<const char *>(triangle), sizeof(triangle)) + std::string(2, '\0');
+  EXPECT_EQ(foldfree::ReadSurface(WriteFile(folder / "solid.stl", solid)).Triangles.rows(), 1);
+}
+
 TEST(SurfaceIO, ReportsVTKErrorsWithoutPrinting)
 {
   const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_VTKErrors");
@@ -400,6 +503,12 @@ TEST(SurfaceIO, ReportsVTKErrorsWithoutPrinting)
   ExpectReadError(WriteFile(folder / "garbage.stl", "hello"), { "solid" });
   ExpectReadError(WriteFile(folder / "garbage.ply", "hello"), { "not a PLY file" });
   ExpectReadError(WriteFile(folder / "truncated.stl", std::string(84, '\0') + "xx"), {});
+  // Errors of the objects vtkXMLPolyDataReader makes inside itself (found by ffFuzzSurfaceFile) went to the terminal
+  // with their addresses, and the file was read.
+  std::string unknownType = StripVTP();
+  unknownType.replace(unknownType.find("Float32"), 7, "Float20");
+  const std::string message = ExpectReadError(WriteFile(folder / "type.vtp", unknownType), { "Float20" });
+  EXPECT_EQ(message.find("0x"), std::string::npos) << message;
   const std::string printed = ::testing::internal::GetCapturedStdout() + ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(printed, "");
 }
