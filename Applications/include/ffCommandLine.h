@@ -11,6 +11,39 @@
 namespace foldfree
 {
 
+namespace detail
+{
+/** A CLI11 check that `value` is a number and `accept`s it; else "must be WHAT, not VALUE". */
+inline CLI::Validator
+NumberCheck(bool (*accept)(double), const std::string & what, const std::string & typeName)
+{
+  return CLI::Validator(
+    [accept, what](std::string & value) -> std::string
+    {
+      char * end = nullptr;
+      const double number = std::strtod(value.c_str(), &end);
+      if (end == value.c_str() || *end != '\0')
+      {
+        return "must be a number, not " + value;
+      }
+      if (!std::isfinite(number))
+      {
+        return "must be a finite number, not " + value;
+      }
+      return accept(number) ? std::string() : "must be " + what + ", not " + value;
+    },
+    typeName);
+}
+} // namespace detail
+
+/** Numbers greater than 0: CLI11's PositiveNumber names the largest double (309 digits) in its message. */
+inline const CLI::Validator PositiveNumber =
+  detail::NumberCheck([](double x) { return x > 0.0; }, "greater than 0", "POSITIVE");
+
+/** Numbers of at least 0: CLI11's NonNegativeNumber names the largest double (309 digits) in its message. */
+inline const CLI::Validator NonNegativeNumber =
+  detail::NumberCheck([](double x) { return x >= 0.0; }, "0 or more", "NONNEGATIVE");
+
 /** Parses a subcommand's arguments. Returns the exit code when the command is done already (--help: 0; a usage
  * error, printed by CLI11: ExitUsage), nothing when it should run. */
 inline std::optional<int>

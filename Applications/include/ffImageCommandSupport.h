@@ -41,10 +41,20 @@ SecondsSince(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+/** Throws InputError naming `option` when no ITK image writer takes the extension of `path` (.vdb is left to the
+ * OpenVDB writer; "" is skipped): checked before any work, not found by the writer at the end. */
+void
+CheckImageOutputFormat(const std::string & path, const std::string & option);
+
 /** Runs a subcommand's work: its InputError, itk::ExceptionObject or other exception becomes one line
- * "foldfree <command>: message" on `err` and ExitFailure. */
+ * "foldfree <command>: message" on `err` (WithoutLibraryInternals, and NameLandmarkFile with the landmark files the
+ * command read) and ExitFailure. */
 int
-RunReportingErrors(const std::string & command, std::ostream & err, const std::function<int()> & work);
+RunReportingErrors(const std::string & command,
+                   std::ostream & err,
+                   const std::function<int()> & work,
+                   const std::string & sourceLandmarkFile = {},
+                   const std::string & targetLandmarkFile = {});
 
 /** Writes `text` to `path` (a staged temporary file); `finalPath` names the file in errors. */
 void

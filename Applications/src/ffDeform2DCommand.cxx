@@ -139,9 +139,11 @@ RunDeform2DCommand(const std::vector<std::string> & args, std::ostream & out, st
     ->capture_default_str();
   app.add_option("--max-det", settings.MaximumDeterminant, "Largest Jacobian determinant (alpha), >= 1")
     ->capture_default_str();
-  app.add_option("--tolerance",
-                 settings.Tolerance,
-                 "Constraint tolerance (pixels or mesh units); default 1e-3 of the domain's larger side");
+  app
+    .add_option("--tolerance",
+                settings.Tolerance,
+                "Constraint tolerance (pixels or mesh units); default 1e-3 of the domain's larger side")
+    ->check(PositiveNumber);
   app.add_option("--max-iterations", settings.MaximumIterations, "Local/global iteration limit")
     ->capture_default_str()
     ->check(CLI::Range(1u, 100000u));
@@ -389,7 +391,9 @@ RunDeform2DCommand(const std::vector<std::string> & args, std::ostream & out, st
         return ExitFailure;
       }
       return ExitSuccess;
-    });
+    },
+    settings.Constraints,
+    settings.Constraints);
 }
 
 } // namespace foldfree

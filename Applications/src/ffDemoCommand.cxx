@@ -171,7 +171,7 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     ->check(CLI::Range(2, 401));
   app.add_option("--margin", settings.Margin, "Grid extent beyond the landmarks' bounding box, in landmark units")
     ->capture_default_str()
-    ->check(CLI::NonNegativeNumber);
+    ->check(NonNegativeNumber);
   app
     .add_option(
       "-k,--kernel", settings.Kernel, "Radial basis function: tps (r^2 log r), biharmonic (r), gaussian, wendland")
@@ -179,11 +179,11 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     ->check(CLI::IsMember({ "tps", "biharmonic", "r", "gaussian", "wendland" }));
   app
     .add_option("--sigma", settings.Sigma, "Gaussian width sigma, in landmark units (required with --kernel gaussian)")
-    ->check(CLI::PositiveNumber);
+    ->check(PositiveNumber);
   app
     .add_option(
       "--support", settings.Support, "Wendland C2 support radius, in landmark units (required with --kernel wendland)")
-    ->check(CLI::PositiveNumber);
+    ->check(PositiveNumber);
   app.add_option("--safety-factor", settings.SafetyFactor, "s in delta = min(1, s * bound) (Eq. 4.15), in (0, 1)")
     ->capture_default_str()
     ->check(CLI::Range(1e-6, 0.999999));
@@ -191,7 +191,7 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     .add_option("--tolerance",
                 settings.Tolerance,
                 "Stop when every landmark is this close to its target (default: 1e-3 of the grid spacing)")
-    ->check(CLI::PositiveNumber);
+    ->check(PositiveNumber);
   app.add_option("--max-iterations", settings.MaximumIterations, "Iteration limit")
     ->capture_default_str()
     ->check(CLI::Range(1u, 100000u));
@@ -208,6 +208,7 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     return *done;
   }
 
+  const OutputLockScope locks;
   try
   {
     FoldoverFreeDeformationOptions options;
@@ -249,6 +250,7 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
       CheckDistinctPaths({ settings.Landmarks }, { settings.Report });
     }
     const LandmarkPairTable table = ReadLandmarkPairTable(settings.Landmarks);
+    CheckLandmarkFitCost(std::size_t(table.Fixed.rows()), table.Dimension, out, "demo");
     if (table.Dimension == 2)
     {
       return RunDemo<2>(settings, table, options, out);
@@ -257,7 +259,8 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   }
   catch (const InputError & error)
   {
-    err << "foldfree demo: error: " << error.what() << "\n";
+    err << "foldfree demo: error: "
+        << NameLandmarkFile(WithoutLibraryInternals(error.what()), settings.Landmarks, settings.Landmarks) << "\n";
     return ExitFailure;
   }
 }

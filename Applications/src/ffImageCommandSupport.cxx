@@ -1,6 +1,7 @@
 #include "ffImageCommandSupport.h"
 #include "ffAtomicOutputFile.h"
 #include "ffCommand.h"
+#include "ffFileExtension.h"
 #include "ffImageFileChecks.h"
 #include "ffImageIO.h"
 #include "ffInputError.h"
@@ -20,6 +21,7 @@
 #include <iterator>
 #include <map>
 #include <mutex>
+#include <regex>
 #include <sstream>
 #include <new>
 #include <optional>
@@ -112,6 +114,13 @@ VerifyWrittenImage(const std::string & stagedPath, const std::string & finalPath
     {
       why.replace(staged, stagedPath.size(), finalPath);
     }
+    if (why.find("NaN or infinite") != std::string::npos)
+    {
+      // Written whole, but what was computed overflowed: an input too large to compute with, not a full disk.
+      throw InputError("'" + finalPath +
+                       "': the computed image holds NaN or infinite values (are the inputs' values too large to "
+                       "compute with?); it is not written");
+    }
     throw InputError("'" + finalPath + "': the written image is incomplete (is the disk full?): " + why);
   }
 }
@@ -189,23 +198,67 @@ ReadImageInformation(const std::string & path, const std::string & option)
       information.Geometry.Direction(r, d) = axis[r];
     }
   }
+  // A header's geometry that ITK takes as it is, but no voxel grid has: named here, not later as a landmark outside
+  // the grid or an index file's problem.
+  const auto & geometry = information.Geometry;
+  for (unsigned int d = 0; d < information.Dimension; ++d)
+  {
+    if (!std::isfinite(geometry.Spacing(d)) || geometry.Spacing(d) == 0.0)
+    {
+      throw InputError(option + " '" + path + "': the voxel spacing along axis " + std::to_string(d + 1) + " is " +
+                       (std::isfinite(geometry.Spacing(d)) ? "0" : "not a finite number"));
+    }
+    if (io->GetDimensions(d) < 1)
+    {
+      throw InputError(option + " '" + path + "': the image has no voxels along axis " + std::to_string(d + 1));
+    }
+  }
+  if (!geometry.Origin.allFinite() || !geometry.Direction.allFinite() ||
+      std::abs(geometry.Direction.topLeftCorner(information.Dimension, information.Dimension).determinant()) < 1e-12)
+  {
+    throw InputError(option + " '" + path +
+                     "': the image's origin or direction is not finite, or its direction "
+                     "matrix is singular");
+  }
   return information;
 }
 
-int
-RunReportingErrors(const std::string & command, std::ostream & err, const std::function<int()> & work)
+void
+CheckImageOutputFormat(const std::string & path, const std::string & option)
 {
+  if (path.empty() || LowerCaseExtension(path) == ".vdb")
+  {
+    return;
+  }
+  if (!itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::WriteMode))
+  {
+    throw InputError(option + " '" + path +
+                     "': no image writer for this extension; use .nii.gz or .nii (NIfTI), .mha or .mhd (MetaImage), "
+                     ".nrrd or .nhdr (NRRD), or .png for 2-D");
+  }
+}
+
+int
+RunReportingErrors(const std::string & command,
+                   std::ostream & err,
+                   const std::function<int()> & work,
+                   const std::string & sourceLandmarkFile,
+                   const std::string & targetLandmarkFile)
+{
+  const auto clean = [&](const std::string & message)
+  { return NameLandmarkFile(WithoutLibraryInternals(message), sourceLandmarkFile, targetLandmarkFile); };
+  const OutputLockScope locks;
   try
   {
     return work();
   }
   catch (const InputError & error)
   {
-    err << "foldfree " << command << ": " << error.what() << "\n";
+    err << "foldfree " << command << ": " << clean(error.what()) << "\n";
   }
   catch (const itk::ExceptionObject & error)
   {
-    err << "foldfree " << command << ": " << ITKErrorMessage(error) << "\n";
+    err << "foldfree " << command << ": " << clean(ITKErrorMessage(error)) << "\n";
   }
   catch (const std::bad_alloc &)
   {
@@ -214,7 +267,7 @@ RunReportingErrors(const std::string & command, std::ostream & err, const std::f
   }
   catch (const std::exception & error)
   {
-    err << "foldfree " << command << ": " << error.what() << "\n";
+    err << "foldfree " << command << ": " << clean(error.what()) << "\n";
   }
   return ExitFailure;
 }

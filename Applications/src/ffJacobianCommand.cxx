@@ -96,17 +96,6 @@ ReadFieldInformation(const std::string & path)
   return information;
 }
 
-/** Fails before any work if no ITK image IO can write `path`. */
-void
-CheckImageOutputPath(const std::string & path, const std::string & option)
-{
-  if (!itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::WriteMode))
-  {
-    throw InputError("output file '" + path + "' (" + option +
-                     "): no ITK image writer for this extension (use .nii.gz, .nii, .mha, .mhd or .nrrd)");
-  }
-}
-
 template <unsigned int VDimension, typename TFieldImage>
 typename itk::Image<unsigned char, VDimension>::Pointer
 ReadMask(const std::string & path, const TFieldImage * field)
@@ -383,7 +372,7 @@ RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, st
                                   CheckOutputPath(path, settings.Force, option);
                                   if (image)
                                   {
-                                    CheckImageOutputPath(path, option);
+                                    CheckImageOutputFormat(path, option);
                                   }
                                 }
                               };

@@ -267,6 +267,7 @@ RunMagnifyCommand(const std::vector<std::string> & args, std::ostream & out, std
       for (const std::string & path : outputs)
       {
         CheckOutputPath(path, settings.Force, "--output");
+        CheckImageOutputFormat(path, "--output");
       }
       for (const auto & [path, option] :
            { std::pair<std::string, std::string>{ settings.PNG, "--png" }, { settings.Report, "--report" } })

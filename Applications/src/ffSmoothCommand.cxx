@@ -69,7 +69,7 @@ RunSmoothCommand(const std::vector<std::string> & args, std::ostream & out, std:
                                        settings.Lambda,
                                        "Step length: tangent in (0, 0.25) (default 0.2); curvature-flow > 0, in units "
                                        "of (mean edge length)^2 (default 1)")
-                           ->check(CLI::PositiveNumber);
+                           ->check(PositiveNumber);
   app.add_flag("--quality-guard",
                settings.QualityGuard,
                "tangent: halve or skip a move that would lower the smallest angle of the triangles around the vertex "

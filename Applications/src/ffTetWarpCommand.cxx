@@ -205,6 +205,7 @@ RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & 
                           nullptr,
                           settings.PairByOrder ? LandmarkPairing::ByOrder : LandmarkPairing::Automatic)
       : ReadLandmarkPairs(settings.Landmarks);
+  CheckLandmarkFitCost(std::size_t(landmarks.Fixed.rows()), 3, out, "tetwarp");
   InputMesh input = ReadInputMesh(settings, out);
   const double readSeconds = SecondsSince(readStart) - input.TetGen.Seconds;
   const TetrahedralMesh & mesh = input.Mesh;
@@ -519,7 +520,7 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
   app
     .add_option(
       "--tolerance", settings.Tolerance, "Landmark tolerance, mesh units (default 1e-3 of the mean edge length)")
-    ->check(CLI::PositiveNumber);
+    ->check(PositiveNumber);
   app.add_option("--safety-factor", settings.SafetyFactor, "s in delta = min(1, s * bound) (Eq. 4.15), in (0, 1)")
     ->check(CLI::Range(1e-6, 0.999999))
     ->capture_default_str();
@@ -539,7 +540,7 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
                 "small motion of their corners inverts")
     ->capture_default_str();
   app.add_option("--max-volume", settings.MaximumVolume, "TetGen -a: maximum tetrahedron volume, 0 for none")
-    ->check(CLI::NonNegativeNumber)
+    ->check(NonNegativeNumber)
     ->capture_default_str();
   app
     .add_option("--domain",
@@ -618,7 +619,9 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, settings.Threads);
       }
       return RunTetWarp(settings, out, err);
-    });
+    },
+    settings.Landmarks.empty() ? settings.SourceLandmarks : settings.Landmarks,
+    settings.Landmarks.empty() ? settings.TargetLandmarks : settings.Landmarks);
 }
 
 } // namespace foldfree

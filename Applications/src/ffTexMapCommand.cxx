@@ -102,7 +102,7 @@ RunTexMapCommand(const std::vector<std::string> & args, std::ostream & out, std:
   app
     .add_option("--tolerance", settings.Tolerance, "Stop when every constraint is this close to its target (uv units)")
     ->capture_default_str()
-    ->check(CLI::PositiveNumber);
+    ->check(PositiveNumber);
   app.add_option("--max-iterations", settings.MaximumIterations, "Iteration limit")
     ->capture_default_str()
     ->check(CLI::Range(1u, 100000u));
@@ -315,7 +315,9 @@ RunTexMapCommand(const std::vector<std::string> & args, std::ostream & out, std:
         return ExitFailure;
       }
       return ExitSuccess;
-    });
+    },
+    settings.Constraints,
+    settings.Constraints);
 }
 
 } // namespace foldfree

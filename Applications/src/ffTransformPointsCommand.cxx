@@ -1,6 +1,7 @@
 // foldfree transform-points: maps landmark/point files through a map saved by `foldfree warp --transform`.
 #include "ffTransformPointsCommand.h"
 #include "ffFileExtension.h"
+#include "ffInputFileCheck.h"
 #include "ffCommand.h"
 #include "ffCompositeMapJSON.h"
 #include "ffImageCommandSupport.h"
@@ -200,7 +201,7 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
                 settings.Tolerance,
                 "With --inverse: undo each step until the point maps to within this distance (mm) of its target")
     ->capture_default_str()
-    ->check(CLI::PositiveNumber);
+    ->check(PositiveNumber);
   app.add_flag("-f,--force", settings.Force, "Overwrite an existing output file");
   app.add_flag("-q,--quiet", settings.Quiet, "Do not print the summary line");
 
@@ -226,9 +227,10 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
         format == PointFormat::Slicer && systemName != "lps" ? CoordinateSystem::RAS : CoordinateSystem::LPS;
       CheckOutputPath(settings.Output, settings.Force, "--output");
       CheckDistinctPaths({ settings.Transform, settings.Points, settings.Reference }, { settings.Output });
-      if (!std::filesystem::is_regular_file(settings.Transform))
+      const std::string unreadable = InputFileProblem(settings.Transform);
+      if (!unreadable.empty())
       {
-        throw InputError("--transform '" + settings.Transform + "': no such file");
+        throw InputError("--transform '" + settings.Transform + "': " + unreadable);
       }
 
       CompositeMapFileInfo info;

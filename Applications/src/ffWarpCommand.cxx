@@ -496,7 +496,7 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     .add_option("--tolerance",
                 settings.Tolerance,
                 "Stop when every landmark is this close to its target, mm (default: 1e-3 of the smallest spacing)")
-    ->check(CLI::PositiveNumber);
+    ->check(PositiveNumber);
   app.add_option("--safety-factor", settings.SafetyFactor, "s in delta = min(1, s * bound) (Eq. 4.15), in (0, 1)")
     ->capture_default_str()
     ->check(CLI::Range(1e-6, 0.999999));
@@ -558,6 +558,10 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
       checkOutput(settings.DisplacementField, "--displacement-field");
       checkOutput(settings.InverseDisplacementField, "--inverse-displacement-field");
       checkOutput(settings.Jacobian, "--jacobian");
+      CheckImageOutputFormat(settings.Output, "--output");
+      CheckImageOutputFormat(settings.DisplacementField, "--displacement-field");
+      CheckImageOutputFormat(settings.InverseDisplacementField, "--inverse-displacement-field");
+      CheckImageOutputFormat(settings.Jacobian, "--jacobian");
       checkOutput(settings.Transform, "--transform");
       checkOutput(settings.Report, "--report");
 #ifdef FOLDFREE_HAS_VISUALIZATION
@@ -618,6 +622,7 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
           settings.Landmarks.empty()
             ? ReadLandmarkPairs(settings.FixedLandmarks, settings.MovingLandmarks, nullptr, PairingOf(settings))
             : ReadLandmarkPairs(settings.Landmarks);
+        CheckLandmarkFitCost(std::size_t(landmarks.Fixed.rows()), 3, out, "warp");
         return RunSparseWarp(settings, landmarks, options, out, err);
       }
 #endif
@@ -653,6 +658,7 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
                                                                                      &moving.Geometry,
                                                                                      PairingOf(settings))
                                                                  : ReadLandmarkPairs(settings.Landmarks);
+      CheckLandmarkFitCost(std::size_t(landmarks.Fixed.rows()), moving.Dimension, out, "warp");
       if (moving.Dimension == 2)
       {
         return RunWarp<2>(settings, landmarks, options, moving, out, err);

@@ -1,3 +1,4 @@
+#include "ffImageCommandSupport.h"
 #include "ffJacobianCommand.h"
 #include "ffCommand.h"
 
@@ -629,3 +630,18 @@ TEST(JacobianCommandHelp, ExplainsEveryOptionAndTheConvention)
 }
 
 } // namespace
+
+TEST(CommandMessages, LeaveOutLibraryAddressesAndScopes)
+{
+  EXPECT_EQ(foldfree::WithoutLibraryInternals("--moving 'a.mha': cannot read the image header: ITK ERROR: "
+                                              "MetaImageIO(0x55d0c8a0e4f0): File cannot be read: a.mha"),
+            "--moving 'a.mha': cannot read the image header: File cannot be read: a.mha");
+  EXPECT_EQ(foldfree::WithoutLibraryInternals("itk::ERROR: NrrdImageIO(0x1f): bad encoding"), "bad encoding");
+  EXPECT_EQ(foldfree::WithoutLibraryInternals("component type itk::CommonEnums::IOComponent::UNKNOWNCOMPONENTTYPE"),
+            "component type UNKNOWNCOMPONENTTYPE");
+  EXPECT_EQ(foldfree::WithoutLibraryInternals("vtkPoints (0x60b00003f860): Number of components is different"),
+            "Number of components is different");
+  EXPECT_EQ(foldfree::WithoutLibraryInternals("point (1, 2) at 0x12 (hex) stays"), "point (1, 2) at 0x12 (hex) stays");
+  EXPECT_EQ(foldfree::WithoutLibraryInternals("out/.foldfree-partial-4711-warped.nii.gz: cannot write"),
+            "out/warped.nii.gz: cannot write");
+}

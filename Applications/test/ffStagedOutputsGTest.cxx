@@ -106,3 +106,46 @@ TEST(StagedOutputs, ASignalRemovesTheTemporaryFiles)
     EXPECT_EQ(FilesIn(directory), std::vector<std::string>{}) << signal;
   }
 }
+
+// Two runs writing the same output (--force or not) both exited 0 and the last rename won: the second is refused
+// while the first runs. The other run is simulated by a lock that names a live process that is not this one.
+TEST(OutputLocks, ASecondRunOnTheSameOutputIsRefusedNamingTheFirst)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("OutputLocks.Refused");
+  const std::string output = (folder / "out.nii.gz").string();
+  const std::string lock = (folder / ".foldfree-lock-out.nii.gz").string();
+  const std::string other = std::to_string(::getppid());
+  WriteText(lock, other + "\n");
+  const std::string message = InputErrorMessage([&] { foldfree::CheckDistinctPaths({}, { output }); });
+  EXPECT_TRUE(Contains(message, "'" + output + "' is being written by another foldfree run (process " + other))
+    << message;
+  foldfree::StagedOutputs staged;
+  EXPECT_TRUE(Contains(InputErrorMessage([&] { staged.Stage(output); }), "another foldfree run"));
+  EXPECT_EQ(ReadText(lock), other + "\n"); // the other run's lock is left alone
+}
+
+TEST(OutputLocks, AreHeldForTheRunAndALockOfAKilledRunIsTakenOver)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("OutputLocks.Held");
+  const std::string output = (folder / "out.vtp").string();
+  const std::string lock = (folder / ".foldfree-lock-out.vtp").string();
+  const pid_t child = ::fork();
+  if (child == 0)
+  {
+    ::_exit(0);
+  }
+  ::waitpid(child, nullptr, 0);
+  WriteText(lock, std::to_string(child) + "\n"); // a run that was killed before it could remove its lock
+  {
+    const foldfree::OutputLockScope scope;
+    foldfree::CheckDistinctPaths({}, { output, "" });
+    EXPECT_EQ(ReadText(lock), std::to_string(::getpid()) + "\n");
+    // Staging and committing under the run's own lock works and leaves the lock to the scope.
+    foldfree::StagedOutputs staged;
+    WriteText(staged.Stage(output), "surface");
+    staged.Commit();
+    EXPECT_TRUE(fs::exists(lock));
+  }
+  EXPECT_FALSE(fs::exists(lock));
+  EXPECT_EQ(FilesIn(folder), (std::vector<std::string>{ "out.vtp" }));
+}

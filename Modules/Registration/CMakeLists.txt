@@ -1,16 +1,13 @@
 # FoldFreeRegistration: see module.cmake. The ITK classes are templates in include/ (.h + .hxx); the library holds
-# the parts that are not templates on ITK types: landmark files, the JSON transform file and the checks of image files'
-# bytes (zlib: a .nii.gz file's bytes are counted, as ITK reads a truncated one without a word).
-find_package(ZLIB REQUIRED)
+# the parts that are not templates on ITK types: landmark files and the JSON transform file.
 add_library(FoldFreeRegistration
   src/ffLandmarkFileIO.cxx
-  src/ffCompositeMapJSON.cxx
-  src/ffImageFileChecks.cxx)
+  src/ffCompositeMapJSON.cxx)
 add_library(FoldFree::Registration ALIAS FoldFreeRegistration)
 target_include_directories(FoldFreeRegistration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeRegistration
   PUBLIC FoldFree::Core ${ITK_LIBRARIES}
-  PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  PRIVATE nlohmann_json::nlohmann_json)
 # Debian's ITK bundles Eigen 3.3.9 in the namespace Eigen, unmangled; itkTransform.h pulls it in through
 # itkSymmetricEigenAnalysis.h, and mixed with the system Eigen 3.4 that Core uses it does not compile (and would
 # break the one-definition rule if it did). ITK_USE_SYSTEM_EIGEN makes ITK's headers include the system Eigen, so

@@ -1,6 +1,9 @@
 #pragma once
 
 // The comma-separated text of the landmark and constraint tables: fields trimmed of blanks, quotes removed.
+#include "ffInputFileCheck.h"
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <istream>
@@ -35,25 +38,21 @@ NormalizeTableText(const std::string & text)
 }
 
 /** Reads the table file `path` whole into `text` (NormalizeTableText). Returns what is wrong, or "": "no such file",
- * "is a folder, not a file", "cannot be read (permissions?)". */
+ * "is a folder, not a file", "cannot be read (permissions?)", a NUL byte (naming its line). */
 inline std::string
 ReadTableFile(const std::string & path, std::string & text)
 {
-  std::error_code error;
-  const auto status = std::filesystem::status(path, error);
-  if (!std::filesystem::exists(status))
+  const std::string problem = InputFileProblem(path);
+  if (!problem.empty())
   {
-    return "no such file";
-  }
-  if (std::filesystem::is_directory(status))
-  {
-    return "is a folder, not a file";
+    return problem;
   }
   std::ifstream file(path, std::ios::binary);
   std::ostringstream contents;
   if (!file || !(contents << file.rdbuf()) || file.bad())
   {
     // An empty file reads no characters, which sets failbit on `contents`: it is a file without rows, not unreadable.
+    std::error_code error;
     if (file && std::filesystem::file_size(path, error) == 0)
     {
       text.clear();
@@ -62,6 +61,14 @@ ReadTableFile(const std::string & path, std::string & text)
     return "cannot be read (permissions?)";
   }
   text = NormalizeTableText(contents.str());
+  // A NUL byte ends a field for the C parsers underneath: the rest of its row would be read as missing.
+  const std::size_t nul = text.find('\0');
+  if (nul != std::string::npos)
+  {
+    const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(nul), '\n'));
+    text.clear();
+    return "line " + std::to_string(line) + " holds a NUL byte: not a text table";
+  }
   return {};
 }
 

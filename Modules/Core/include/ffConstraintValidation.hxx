@@ -32,6 +32,16 @@ ValidateConstraintPoints(const PointMatrix<VDimension> & points, std::string_vie
       message << role << ": point " << i + 1 << " has a coordinate that is NaN or infinite (" << points.row(i) << ")";
       throw InputError(message.str());
     }
+    // Beyond this, the kernel's r^3 terms overflow and the others are lost below its precision: the points would
+    // be called coincident, which they are not.
+    constexpr double largest = 1e12;
+    if (points.row(i).cwiseAbs().maxCoeff() > largest)
+    {
+      std::ostringstream message;
+      message << role << ": point " << i + 1 << " has a coordinate beyond 1e12 (" << points.row(i)
+              << "): no image or mesh is that large; a unit or export error?";
+      throw InputError(message.str());
+    }
   }
   const VectorType<VDimension> lower = points.colwise().minCoeff().transpose();
   const VectorType<VDimension> upper = points.colwise().maxCoeff().transpose();

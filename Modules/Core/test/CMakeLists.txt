@@ -11,4 +11,5 @@ foldfree_add_gtest_driver(Core
     ffLandmarkPairTableGTest.cxx
     ffDigitalDiffeomorphismGTest.cxx
     ffCellCertificateGTest.cxx
-  LIBRARIES FoldFree::Core)
+    ffImageFileChecksGTest.cxx
+  LIBRARIES FoldFree::Core ZLIB::ZLIB)

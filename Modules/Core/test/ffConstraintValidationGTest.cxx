@@ -90,3 +90,15 @@ TEST(ConstraintValidation, RejectsTooFewPointsNaNAndCountMismatch)
   message = InputErrorOf([&] { foldfree::ValidateConstraintPairs<3>(Tetrahedron(), four); });
   EXPECT_NE(message.find("count mismatch: 5 source points but 4 target points"), std::string::npos) << message;
 }
+
+// A coordinate of 1e300 made every other pair look coincident (the closeness test is relative to the extent).
+TEST(ConstraintValidation, RefusesCoordinatesNoImageHasInsteadOfCallingPointsCoincident)
+{
+  PointMatrix<3> points = Tetrahedron();
+  points(2, 1) = 1e300;
+  const std::string message = InputErrorOf([&] { foldfree::ValidateConstraintPoints<3>(points, "target landmarks"); });
+  EXPECT_NE(message.find("target landmarks: point 3 has a coordinate beyond 1e12"), std::string::npos) << message;
+  EXPECT_EQ(message.find("coincide"), std::string::npos) << message;
+  points(2, 1) = 1e6; // large (a metre in micrometres), but a coordinate
+  EXPECT_NO_THROW(foldfree::ValidateConstraintPoints<3>(points, "target landmarks"));
+}

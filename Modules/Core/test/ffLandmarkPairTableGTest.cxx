@@ -127,6 +127,12 @@ TEST(TableText, DropsTheByteOrderMarkAndEndsLinesAtCRLFAndLoneCR)
   EXPECT_EQ(text, "unchanged");
   EXPECT_EQ(foldfree::ReadTableFile(WriteFile(directory / "empty.csv", ""), text), "");
   EXPECT_EQ(text, "");
+  EXPECT_EQ(foldfree::ReadTableFile(WriteFile(directory / "nul.csv",
+                                              std::string("x,y\r\0"
+                                                          "1,2\n",
+                                                          9)),
+                                    text),
+            "line 2 holds a NUL byte: not a text table");
 }
 
 TEST(LandmarkPairTable, ReadsSpreadsheetExportsWithAByteOrderMarkAndCROnlyLines)

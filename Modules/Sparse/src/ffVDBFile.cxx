@@ -2,9 +2,12 @@
 
 #include "ffFileExtension.h"
 #include "ffInputError.h"
+#include "ffInputFileCheck.h"
 
 #include <filesystem>
 #include <fstream>
+#include <cstring>
+#include <iterator>
 #include <mutex>
 #include <random>
 
@@ -15,10 +18,10 @@ namespace
 void
 CheckReadable(const std::string & path)
 {
-  std::ifstream file(path, std::ios::binary);
-  if (!std::filesystem::is_regular_file(path) || !file)
+  const std::string problem = InputFileProblem(path);
+  if (!problem.empty())
   {
-    throw InputError(path + ": cannot read the file (missing or not readable)");
+    throw InputError(path + ": " + problem);
   }
 }
 } // namespace
@@ -39,6 +42,106 @@ VDBGridClassName(openvdb::GridClass gridClass)
   }
 }
 
+/** What is wrong with the structure of the OpenVDB file `path`, or "": OpenVDB's reader allocates every string length
+ * and count its file declares (a file cut after 64 bytes made it ask for gigabytes, and sometimes hang), so the header,
+ * the file's metadata and the grid descriptors are walked here first, as io::Archive::readHeader, MetaMap::readMeta
+ * and GridDescriptor::read read them, with every length bounded by the bytes left and every grid's end inside the
+ * file. */
+std::string
+VDBStructureProblem(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::size_t at = 0;
+  std::string problem;
+  const auto take = [&](std::size_t count, const char * what) -> const char *
+  {
+    if (!problem.empty() || count > bytes.size() - at)
+    {
+      if (problem.empty())
+      {
+        problem =
+          std::string("the file ends inside its ") + what + " (truncated at byte " + std::to_string(bytes.size()) + ")";
+      }
+      return nullptr;
+    }
+    const char * data = bytes.data() + at;
+    at += count;
+    return data;
+  };
+  const auto integer = [&](auto value, const char * what)
+  {
+    if (const char * data = take(sizeof(value), what))
+    {
+      std::memcpy(&value, data, sizeof(value));
+    }
+    return value;
+  };
+  const auto text = [&](const char * what)
+  {
+    const std::uint32_t length = integer(std::uint32_t{ 0 }, what);
+    take(length, what);
+  };
+  if (integer(std::int64_t{ 0 }, "header") != 0x56444220) // "VDB "
+  {
+    return problem.empty() ? "not an OpenVDB file (no VDB magic number)" : problem;
+  }
+  std::uint32_t version = integer(std::uint32_t{ 0 }, "header");
+  if (version < 211)
+  {
+    const std::uint32_t minor = integer(std::uint32_t{ 0 }, "header");
+    version = 100 * version + 10 * minor + integer(std::uint32_t{ 0 }, "header");
+  }
+  else
+  {
+    take(8, "header"); // library major and minor version
+  }
+  const char * offsetsFlag = version >= 212 ? take(1, "header") : nullptr;
+  const bool gridOffsets = version < 212 || (offsetsFlag && *offsetsFlag != 0);
+  if (version >= 220 && version < 222)
+  {
+    take(1, "header"); // compression flag
+  }
+  take(version >= 218 ? 36 : 16, "header"); // the UUID: text from file version 218 (boost::uuid) on
+  const std::uint32_t metadata = integer(std::uint32_t{ 0 }, "metadata");
+  for (std::uint32_t m = 0; m < metadata && problem.empty(); ++m)
+  {
+    text("metadata");
+    text("metadata");
+    text("metadata");
+  }
+  if (!gridOffsets || !problem.empty())
+  {
+    return problem;
+  }
+  const std::uint32_t grids = integer(std::uint32_t{ 0 }, "grid count");
+  for (std::uint32_t g = 0; g < grids && problem.empty(); ++g)
+  {
+    text("grid descriptor");
+    text("grid descriptor");
+    if (version >= 216)
+    {
+      text("grid descriptor"); // the instance parent
+    }
+    const std::int64_t gridStart = integer(std::int64_t{ 0 }, "grid descriptor");
+    const std::int64_t blockStart = integer(std::int64_t{ 0 }, "grid descriptor");
+    const std::int64_t end = integer(std::int64_t{ 0 }, "grid descriptor");
+    if (!problem.empty())
+    {
+      break;
+    }
+    const std::int64_t size = std::int64_t(bytes.size());
+    if (!(std::int64_t(at) <= gridStart && gridStart <= blockStart && blockStart <= end && end <= size))
+    {
+      return "grid " + std::to_string(g + 1) + " of " + std::to_string(grids) + " declares its data at bytes " +
+             std::to_string(gridStart) + " to " + std::to_string(end) + ", outside the file's " + std::to_string(size) +
+             " bytes (truncated?)";
+    }
+    at = std::size_t(end);
+  }
+  return problem;
+}
+
 void
 InitializeOpenVDB()
 {
@@ -51,6 +154,11 @@ ListVDBGrids(const std::string & path)
 {
   InitializeOpenVDB();
   CheckReadable(path);
+  const std::string damaged = VDBStructureProblem(path);
+  if (!damaged.empty())
+  {
+    throw InputError(path + ": not a readable OpenVDB file: " + damaged);
+  }
   std::vector<VDBGridInformation> grids;
   try
   {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 namespace
 {
@@ -163,6 +164,25 @@ TEST(VDBGridConversion, LabelGridRoundTripThroughAFile)
   const std::vector<foldfree::VDBGridInformation> listed = foldfree::ListVDBGrids(path);
   ASSERT_EQ(listed.size(), 1u);
   EXPECT_EQ(listed[0].Name, "labels");
+
+  // The same file cut short: OpenVDB's reader asked for gigabytes (and sometimes hung) on the first 64 bytes.
+  std::ifstream whole(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
+  for (const std::size_t keep : { std::size_t(64), std::size_t(8), bytes.size() / 2, bytes.size() - 1 })
+  {
+    const std::string cut = (directory / "cut.vdb").string();
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, keep);
+    try
+    {
+      foldfree::ListVDBGrids(cut);
+      ADD_FAILURE() << "a file cut to " << keep << " of " << bytes.size() << " bytes was read";
+    }
+    catch (const foldfree::InputError & error)
+    {
+      EXPECT_NE(std::string(error.what()).find("truncated"), std::string::npos) << keep << ": " << error.what();
+    }
+    fs::remove(cut);
+  }
   EXPECT_EQ(listed[0].Type, openvdb::Int32Grid::gridType());
   EXPECT_EQ(listed[0].ActiveVoxels, static_cast<long long>(grid->activeVoxelCount()));
 

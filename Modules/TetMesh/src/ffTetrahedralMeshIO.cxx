@@ -1,7 +1,9 @@
 #include "ffTetrahedralMeshIO.h"
 
+#include "ffCSVFields.h"
 #include "ffFileExtension.h"
 #include "ffInputError.h"
+#include "ffInputFileCheck.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -26,6 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 namespace foldfree
 {
@@ -35,10 +38,10 @@ namespace
 void
 CheckReadable(const std::string & path)
 {
-  std::ifstream file(path);
-  if (!std::filesystem::is_regular_file(path) || !file)
+  const std::string problem = InputFileProblem(path);
+  if (!problem.empty())
   {
-    throw InputError(path + ": cannot read the file (missing or not readable)");
+    throw InputError(path + ": " + problem);
   }
 }
 
@@ -108,8 +111,14 @@ struct TetGenLine
 std::vector<TetGenLine>
 ReadTetGenLines(const std::string & path)
 {
-  CheckReadable(path);
-  std::ifstream file(path, std::ios::binary);
+  // Read whole, with a byte order mark dropped and CR LF or lone CR line ends made LF (files from other systems).
+  std::string contents;
+  const std::string problem = ReadTableFile(path, contents);
+  if (!problem.empty())
+  {
+    throw InputError(path + ": " + problem);
+  }
+  std::istringstream file(contents);
   std::vector<TetGenLine> lines;
   std::string text;
   std::size_t number = 0;

@@ -157,6 +157,31 @@ TEST(TetrahedralMeshIO, ReadsTetGenNodeEleNumberedFromOne)
   }
 }
 
+// Files from other systems: a UTF-8 byte order mark, lines ended by CR alone or CR LF.
+TEST(TetrahedralMeshIO, ReadsTetGenNodeEleWithAByteOrderMarkAndCRLineEnds)
+{
+  const auto directory = TestOutputDirectory("TetrahedralMeshIO_LineEnds");
+  for (const std::string end : { "\r", "\r\n" })
+  {
+    const auto exported = [&end](const std::string & text)
+    {
+      std::string converted = "\xEF\xBB\xBF";
+      for (const char c : text)
+      {
+        converted += c == '\n' ? end : std::string(1, c);
+      }
+      return converted;
+    };
+    WriteText(directory / "pair.node", exported(NodeText));
+    WriteText(directory / "pair.ele", exported("2 4 0\n1 1 2 3 4\n2 2 3 4 5\n"));
+    const TetrahedralMesh mesh = ReadTetrahedralMesh((directory / "pair.node").string());
+    ASSERT_EQ(mesh.Vertices.rows(), 5);
+    ASSERT_EQ(mesh.Tetrahedra.rows(), 2);
+    EXPECT_TRUE(mesh.Vertices.row(4) == Eigen::RowVector3d(1, 1, 1));
+    EXPECT_TRUE(mesh.Tetrahedra.row(1) == Eigen::RowVector4i(1, 2, 3, 4));
+  }
+}
+
 TEST(TetrahedralMeshIO, ReadsTetGenNodeEleWithoutAttributesAsOneRegion)
 {
   const auto directory = TestOutputDirectory("TetrahedralMeshIO_NodeEleNoRegion");

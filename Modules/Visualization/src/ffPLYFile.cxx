@@ -1,7 +1,9 @@
 // The PLY reader (declared in ffSurfaceTextFiles.h). vtkPLYReader dereferences a null pointer on a header it does not
 // expect and on an ASCII line with fewer numbers than properties, and allocates whatever count a header declares: the
 // format is read here instead, every count bounded by the file's size before anything is allocated.
+#include "ffCSVFields.h"
 #include "ffInputError.h"
+#include "ffInputFileCheck.h"
 #include "ffSurfaceTextFiles.h"
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -289,14 +292,29 @@ private:
 TriangleSurface
 ReadPLY(const std::string & path)
 {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
+  const std::string problem = InputFileProblem(path);
+  if (!problem.empty())
   {
-    throw InputError(path + ": cannot be opened for reading");
+    throw InputError(path + ": " + problem);
   }
+  std::ifstream file(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  // The header's lines may end in LF, CR LF or CR alone (files from other systems); the body begins after the line
+  // end of end_header, and an ASCII body's lines may end in any of them too.
+  std::size_t bodyStart = bytes.find("end_header");
+  if (bodyStart != std::string::npos)
+  {
+    bodyStart += 10;
+    bodyStart += bytes.compare(bodyStart, 2, "\r\n") == 0 ? 2 : bodyStart < bytes.size() ? 1 : 0;
+  }
+  else
+  {
+    bodyStart = bytes.size();
+  }
+  std::istringstream header(NormalizeTableText(bytes.substr(0, bodyStart)));
   PLYFormat format = PLYFormat::ASCII;
   std::size_t lines = 0;
-  const std::vector<PLYElement> elements = ReadPLYHeader(file, path, format, lines);
+  const std::vector<PLYElement> elements = ReadPLYHeader(header, path, format, lines);
   const auto vertexElement =
     std::find_if(elements.begin(), elements.end(), [](const PLYElement & e) { return e.Name == "vertex"; });
   if (vertexElement == elements.end())
@@ -324,8 +342,7 @@ ReadPLY(const std::string & path)
     throw InputError(path + ": more vertices than a surface can index (" + std::to_string(vertexElement->Count) + ")");
   }
 
-  std::error_code error;
-  const double bodyBytes = double(std::filesystem::file_size(path, error)) - double(file.tellg());
+  const double bodyBytes = double(bytes.size() - bodyStart);
   // Every element takes at least a byte per property in binary (its count, for a list) and two characters per
   // property in ASCII (a digit and a separator): counts beyond that are refused before anything is allocated.
   double minimumBytes = 0.0;
@@ -340,7 +357,7 @@ ReadPLY(const std::string & path)
     }
     minimumBytes += perElement * double(element.Count);
   }
-  if (!error && minimumBytes > bodyBytes + 1.0)
+  if (minimumBytes > bodyBytes + 1.0)
   {
     throw InputError(path + ": the PLY header declares at least " + std::to_string(std::uint64_t(minimumBytes)) +
                      " bytes of data but the file holds " + std::to_string(std::uint64_t(std::max(bodyBytes, 0.0))) +
@@ -349,7 +366,9 @@ ReadPLY(const std::string & path)
 
   TriangleSurface surface;
   std::vector<std::array<int, 3>> triangles;
-  PLYBody body(file, path, format, lines);
+  std::istringstream bodyText(format == PLYFormat::ASCII ? NormalizeTableText(bytes.substr(bodyStart))
+                                                         : bytes.substr(bodyStart));
+  PLYBody body(bodyText, path, format, lines);
   for (const PLYElement & element : elements)
   {
     const bool isVertex = element.Name == "vertex";

@@ -1,4 +1,5 @@
 #include "ffSurfaceIO.h"
+#include "ffCSVFields.h"
 #include "ffFileExtension.h"
 #include "ffInputError.h"
 #include "ffSurfaceTextFiles.h"
@@ -41,6 +42,8 @@
 #include <random>
 #include <system_error>
 #include <vector>
+
+#include <unistd.h>
 
 namespace foldfree
 {
@@ -112,9 +115,9 @@ CheckReadable(const std::string & path)
 /** vtkOBJReader reads a coordinate it cannot parse ("abc", "nan") as 0 and skips face indices out of range without a
  * word: every `v`, `vt`, `vn` value and every `f` index is checked here first, with the 1-based line. */
 void
-CheckOBJText(const std::string & path)
+CheckOBJText(const std::string & path, const std::string & contents)
 {
-  std::ifstream file(path, std::ios::binary);
+  std::istringstream file(contents);
   std::string line;
   std::size_t number = 0;
   // Elements defined so far: vertices, texture coordinates, normals.
@@ -397,9 +400,47 @@ ReadPolyData(const std::string & path, SurfaceFormat format)
     }
     case SurfaceFormat::OBJ:
     {
-      CheckOBJText(path);
-      const auto reader = vtkSmartPointer<vtkOBJReader>::New();
-      return RunReader(reader.Get(), path, messages);
+      std::string text;
+      const std::string problem = ReadTableFile(path, text);
+      if (!problem.empty())
+      {
+        throw InputError(path + ": " + problem);
+      }
+      CheckOBJText(path, text);
+      std::ifstream original(path, std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(original)), std::istreambuf_iterator<char>());
+      if (bytes == text)
+      {
+        const auto reader = vtkSmartPointer<vtkOBJReader>::New();
+        return RunReader(reader.Get(), path, messages);
+      }
+      // vtkOBJReader drops the first vertex after a byte order mark and reads CR-only lines as one: it reads a copy
+      // with LF line ends from the temporary folder (not the input's, which may be read-only).
+      const std::filesystem::path copy =
+        std::filesystem::temp_directory_path() /
+        ("foldfree-obj-" + std::to_string(::getpid()) + "-" + std::filesystem::path(path).filename().string());
+      RegisterTemporaryFile(copy.string());
+      const auto removeCopy = [&copy]()
+      {
+        std::error_code ignored;
+        std::filesystem::remove(copy, ignored);
+        UnregisterTemporaryFile(copy.string());
+      };
+      std::ofstream(copy, std::ios::binary) << text;
+      try
+      {
+        const auto reader = vtkSmartPointer<vtkOBJReader>::New();
+        auto data = RunReader(reader.Get(), copy.string(), messages);
+        removeCopy();
+        return data;
+      }
+      catch (const InputError & error)
+      {
+        removeCopy();
+        std::string message = error.what();
+        message.replace(0, copy.string().size(), path);
+        throw InputError(message);
+      }
     }
     case SurfaceFormat::VTP:
     {

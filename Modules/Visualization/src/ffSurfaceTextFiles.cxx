@@ -1,4 +1,5 @@
 #include "ffSurfaceTextFiles.h"
+#include "ffCSVFields.h"
 #include "ffInputError.h"
 
 #include <array>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -20,12 +22,16 @@ namespace
 class OFFLines
 {
 public:
-  OFFLines(const std::string & path) : m_Path(path), m_Stream(path, std::ios::binary)
+  // Read whole, with a byte order mark dropped and CR LF or lone CR line ends made LF (files from other systems).
+  OFFLines(const std::string & path) : m_Path(path)
   {
-    if (!m_Stream)
+    std::string text;
+    const std::string problem = ReadTableFile(path, text);
+    if (!problem.empty())
     {
-      throw InputError(path + ": cannot be opened for reading");
+      throw InputError(path + ": " + problem);
     }
+    m_Stream.str(text);
   }
 
   /** The tokens of the next line that has any; false at the end of the file. */
@@ -75,7 +81,7 @@ public:
 
 private:
   std::string m_Path;
-  std::ifstream m_Stream;
+  std::istringstream m_Stream;
   std::string m_Line;
   long m_LineNumber{ 0 };
 };

@@ -1,6 +1,7 @@
 // Offscreen pictures of texture-mapped surfaces (declared in ffTexturedSurfaceRendering.h): the check of a
 // parameterization by eye, a checkerboard whose squares stay squares where the map does not stretch. The display
 // checks, the window and the staged PNG are those of RenderSurfacesToPNG (ffDisplayConnection.h).
+#include "ffImageFileChecks.h"
 #include "ffInputError.h"
 #include "ffTexturedSurfaceRendering.h"
 #include "ffVTKMessages.h"
@@ -242,6 +243,12 @@ ReadTextureImage(const std::string & path)
   if (!std::filesystem::is_regular_file(path, error))
   {
     throw InputError(path + ": cannot read the texture: not a file");
+  }
+  // libpng (under VTK's reader) aborts the process on a truncated or damaged PNG.
+  const std::string damaged = PNGStructureProblem(path);
+  if (!damaged.empty())
+  {
+    throw InputError(path + ": cannot read the texture: " + damaged);
   }
   const vtkSmartPointer<vtkImageReader2> reader = ReaderFor(path);
   if (!reader)

@@ -494,6 +494,36 @@ TEST(SurfaceIO, RefusesMalformedPLYAndSTLThatCrashedVTK)
   EXPECT_EQ(foldfree::ReadSurface(WriteFile(folder / "solid.stl", solid)).Triangles.rows(), 1);
 }
 
+// Files from other systems: vtkOBJReader dropped the first vertex after a byte order mark, and OFF refused it.
+TEST(SurfaceIO, ReadsOFFAndOBJWithAByteOrderMarkAndCRLineEnds)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_LineEnds");
+  const std::vector<std::pair<std::string, std::string>> files = {
+    { "t.off", "OFF\n4 4 0\n0.5 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n" },
+    { "t.obj", "v 0.5 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n" },
+    { "t.ply", TetrahedronPLY("3 1 2 3") },
+  };
+  for (const auto & [name, text] : files)
+  {
+    for (const std::string end : { "\r", "\r\n" })
+    {
+      std::string exported = name == "t.ply" ? "" : "\xEF\xBB\xBF";
+      for (const char c : text)
+      {
+        exported += c == '\n' ? end : std::string(1, c);
+      }
+      const TriangleSurface surface = foldfree::ReadSurface(WriteFile(folder / name, exported));
+      ASSERT_EQ(surface.Vertices.rows(), 4) << name;
+      ASSERT_EQ(surface.Triangles.rows(), 4) << name;
+      if (name != "t.ply")
+      {
+        EXPECT_EQ(surface.Vertices(0, 0), 0.5) << name;
+      }
+    }
+  }
+  EXPECT_EQ(FilesIn(folder), (std::vector<std::string>{ "t.obj", "t.off", "t.ply" })); // no copy left behind
+}
+
 TEST(SurfaceIO, ReportsVTKErrorsWithoutPrinting)
 {
   const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_VTKErrors");

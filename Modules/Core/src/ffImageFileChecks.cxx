@@ -61,8 +61,73 @@ struct NIfTIHeaderLayout
   std::size_t BitpixOffset;
   std::size_t VoxOffsetOffset; // float in NIfTI-1, int64 in NIfTI-2
   double MinimumVoxOffset;     // header + the 4-byte extension flag
+  std::size_t RealWidth;       // pixdim, quatern_*, qoffset_*, srow_*: float (4) or double (8)
+  std::size_t PixdimOffset;
+  std::size_t CodeWidth; // qform_code, sform_code: short (2) or int (4)
+  std::size_t QformCodeOffset;
+  std::size_t QuaternOffset; // quatern_b, c, d, then qoffset_x, y, z
+  std::size_t SrowOffset;    // srow_x, srow_y, srow_z: 4 values each
 };
-constexpr NIfTIHeaderLayout NIfTILayouts[] = { { 348, 40, 2, 70, 72, 108, 352.0 }, { 540, 16, 8, 12, 14, 168, 544.0 } };
+constexpr NIfTIHeaderLayout NIfTILayouts[] = { { 348, 40, 2, 70, 72, 108, 352.0, 4, 76, 2, 252, 256, 280 },
+                                               { 540, 16, 8, 12, 14, 168, 544.0, 8, 104, 4, 344, 352, 400 } };
+
+double
+ReadReal(const unsigned char * bytes, std::size_t offset, std::size_t width, bool swap)
+{
+  return width == 4 ? double(ReadAt<float>(bytes, offset, swap)) : ReadAt<double>(bytes, offset, swap);
+}
+
+/** What ITK would turn into a wrong geometry without a word, or abort on (vnl aborts on a non-finite sform): a voxel
+ * size that is 0 or not finite, a non-finite quaternion, offset or sform row in use. "" when there is none. */
+std::string
+NIfTIGeometryProblem(const unsigned char * header,
+                     const NIfTIHeaderLayout & layout,
+                     std::int64_t dimensions,
+                     bool swapped)
+{
+  const auto code = [&](std::size_t offset)
+  {
+    return layout.CodeWidth == 2 ? std::int64_t(ReadAt<std::int16_t>(header, offset, swapped))
+                                 : std::int64_t(ReadAt<std::int32_t>(header, offset, swapped));
+  };
+  const std::int64_t qformCode = code(layout.QformCodeOffset);
+  const std::int64_t sformCode = code(layout.QformCodeOffset + layout.CodeWidth);
+  for (std::int64_t d = 1; d <= std::clamp<std::int64_t>(dimensions, 0, 3); ++d)
+  {
+    const double pixdim =
+      ReadReal(header, layout.PixdimOffset + layout.RealWidth * std::size_t(d), layout.RealWidth, swapped);
+    if (!std::isfinite(pixdim) || pixdim == 0.0)
+    {
+      return "pixdim[" + std::to_string(d) + "] (the voxel size along axis " + std::to_string(d) + ") is " +
+             (std::isfinite(pixdim) ? "0" : "not a finite number");
+    }
+  }
+  if (qformCode > 0)
+  {
+    static const char * const names[] = {
+      "quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y", "qoffset_z"
+    };
+    for (std::size_t k = 0; k < 6; ++k)
+    {
+      if (!std::isfinite(ReadReal(header, layout.QuaternOffset + layout.RealWidth * k, layout.RealWidth, swapped)))
+      {
+        return std::string(names[k]) + " is not a finite number (qform_code " + std::to_string(qformCode) + ")";
+      }
+    }
+  }
+  if (sformCode > 0)
+  {
+    for (std::size_t k = 0; k < 12; ++k)
+    {
+      if (!std::isfinite(ReadReal(header, layout.SrowOffset + layout.RealWidth * k, layout.RealWidth, swapped)))
+      {
+        return std::string("srow_") + "xyz"[k / 4] + "[" + std::to_string(k % 4) +
+               "] is not a finite number (sform_code " + std::to_string(sformCode) + ")";
+      }
+    }
+  }
+  return {};
+}
 
 std::int64_t
 ReadInteger(const unsigned char * bytes, std::size_t offset, std::size_t width, bool swap)
@@ -189,6 +254,7 @@ MeasureNIfTIData(const std::string & path)
   const std::uint64_t dataStart = ByteCount(std::max(layout->MinimumVoxOffset, declaredOffset));
 
   NIfTIDataMeasure measure;
+  measure.HeaderProblem = NIfTIGeometryProblem(header, *layout, dimensions, swapped);
   const std::uint64_t dataBits = SaturatingProduct(voxels, bitsPerVoxel);
   measure.ExpectedBytes =
     dataBits == SaturatedBytes ? SaturatedBytes : std::min(SaturatedBytes, dataStart + dataBits / 8);
@@ -245,18 +311,26 @@ PNGStructureProblem(const std::string & path)
   int bitDepth = 0;
   int colourType = 0;
   int interlace = 0;
+  bool palette = false;
   bool ended = false;
   for (int chunk = 0; !ended; ++chunk)
   {
+    const std::string which = "chunk " + std::to_string(chunk + 1);
     if (at + 12 > bytes.size())
     {
-      return "the file ends inside chunk " + std::to_string(chunk + 1) + " (truncated)";
+      return "the file ends inside " + which + " (truncated)";
     }
     const std::uint32_t length = u32(at);
-    const std::string type = bytes.substr(at + 4, 4);
     if (length > 0x7fffffffu || at + 12 + std::size_t(length) > bytes.size())
     {
-      return "chunk " + std::to_string(chunk + 1) + " runs past the end of the file (truncated)";
+      return which + " runs past the end of the file (truncated)";
+    }
+    const std::string type = bytes.substr(at + 4, 4);
+    // libpng aborts the process on a CRC error in a critical chunk.
+    const auto * data = reinterpret_cast<const Bytef *>(bytes.data() + at + 4);
+    if (std::uint32_t(crc32(0, data, uInt(length + 4))) != u32(at + 8 + length))
+    {
+      return which + " fails its CRC check (damaged)";
     }
     if (chunk == 0 && (type != "IHDR" || length != 13))
     {
@@ -269,9 +343,33 @@ PNGStructureProblem(const std::string & path)
       bitDepth = std::uint8_t(bytes[at + 16]);
       colourType = std::uint8_t(bytes[at + 17]);
       interlace = std::uint8_t(bytes[at + 20]);
+      // The combinations of the PNG specification (11.2.2), compression and filter method 0.
+      const std::map<int, std::vector<int>> depths = {
+        { 0, { 1, 2, 4, 8, 16 } }, { 2, { 8, 16 } }, { 3, { 1, 2, 4, 8 } }, { 4, { 8, 16 } }, { 6, { 8, 16 } }
+      };
+      const auto allowed = depths.find(colourType);
+      if (allowed == depths.end() ||
+          std::find(allowed->second.begin(), allowed->second.end(), bitDepth) == allowed->second.end() ||
+          bytes[at + 18] != 0 || bytes[at + 19] != 0 || interlace > 1)
+      {
+        return "IHDR declares colour type " + std::to_string(colourType) + " with bit depth " +
+               std::to_string(bitDepth) + ", or a compression, filter or interlace method PNG does not define";
+      }
+    }
+    else if (type == "PLTE")
+    {
+      if (length == 0 || length % 3 != 0 || length > 768)
+      {
+        return "its palette (PLTE) holds " + std::to_string(length) + " bytes, not 3 to 768 in threes";
+      }
+      palette = true;
     }
     else if (type == "IDAT")
     {
+      if (colourType == 3 && !palette)
+      {
+        return "a palette image (colour type 3) without a PLTE chunk before its data";
+      }
       idat.append(bytes, at + 8, length);
     }
     ended = type == "IEND";
@@ -284,6 +382,11 @@ PNGStructureProblem(const std::string & path)
   const int channels = colourType == 0 ? 1 : colourType == 2 ? 3 : colourType == 3 ? 1 : colourType == 4 ? 2 : 4;
   const std::uint64_t rowBytes = (std::uint64_t(width) * std::uint64_t(channels * bitDepth) + 7) / 8;
   const std::uint64_t expected = std::uint64_t(height) * (rowBytes + 1);
+  if (expected > (std::uint64_t(1) << 31))
+  {
+    return "IHDR declares " + std::to_string(width) + " x " + std::to_string(height) +
+           " pixels, more than 2 GB of image data: not read";
+  }
   // Interlaced images hold 7 passes, each row with its filter byte: at least the rows' bytes, never twice as many.
   const std::uint64_t enough = interlace == 0 ? expected : 2 * expected + 7 * std::uint64_t(height);
   z_stream stream{};
@@ -338,11 +441,70 @@ MetaImageDataProblem(const std::string & path)
       break;
     }
   }
+  // The geometry first: MetaIO prints its complaints to the console, reads a DimSize of 0 as an empty image that
+  // the caller then blames on something else, and hands NaN spacings and directions on.
+  const auto numbers = [&keys](const std::string & key, std::vector<double> & values)
+  {
+    values.clear();
+    std::istringstream text(keys[key]);
+    for (std::string word; text >> word;)
+    {
+      char * end = nullptr;
+      values.push_back(std::strtod(word.c_str(), &end));
+      if (*end != '\0')
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (keys.count("NDims") != 0)
+  {
+    std::vector<double> dimensions;
+    if (!numbers("NDims", dimensions) || dimensions.size() != 1 || !(dimensions[0] >= 1 && dimensions[0] <= 7) ||
+        dimensions[0] != std::floor(dimensions[0]))
+    {
+      return "NDims = " + keys["NDims"].substr(0, 40) + ": a MetaImage has 1 to 7 dimensions";
+    }
+    const std::size_t n = std::size_t(dimensions[0]);
+    std::vector<double> values;
+    if (keys.count("DimSize") != 0 &&
+        (!numbers("DimSize", values) || values.size() != n ||
+         std::any_of(
+           values.begin(), values.end(), [](double v) { return !(v >= 1 && v < 1e12) || v != std::floor(v); })))
+    {
+      return "DimSize = " + keys["DimSize"].substr(0, 80) + ": expected " + std::to_string(n) +
+             " whole numbers of voxels, each from 1 to 1e12";
+    }
+    const struct
+    {
+      const char * Key;
+      std::size_t Count;
+      bool NonZero;
+    } geometry[] = { { "ElementSpacing", n, true },   { "ElementSize", n, true },
+                     { "Offset", n, false },          { "Position", n, false },
+                     { "Origin", n, false },          { "TransformMatrix", n * n, false },
+                     { "Rotation", n * n, false },    { "Orientation", n * n, false },
+                     { "CenterOfRotation", n, false } };
+    for (const auto & field : geometry)
+    {
+      if (keys.count(field.Key) != 0 &&
+          (!numbers(field.Key, values) || values.size() != field.Count ||
+           std::any_of(values.begin(),
+                       values.end(),
+                       [&field](double v) { return !std::isfinite(v) || (field.NonZero && v == 0.0); })))
+      {
+        return std::string(field.Key) + " = " + keys[field.Key].substr(0, 80) + ": expected " +
+               std::to_string(field.Count) + " finite numbers" + (field.NonZero ? ", none of them 0" : "");
+      }
+    }
+  }
   if (keys.count("ElementDataFile") == 0 || keys.count("DimSize") == 0 || keys.count("ElementType") == 0 ||
-      LowerCase(keys["CompressedData"]) == "true" || keys.count("HeaderSize") != 0)
+      keys.count("HeaderSize") != 0)
   {
     return {};
   }
+  const bool compressed = LowerCase(keys["CompressedData"]) == "true";
   static const std::map<std::string, int> sizes = { { "MET_CHAR", 1 },       { "MET_UCHAR", 1 }, { "MET_SHORT", 2 },
                                                     { "MET_USHORT", 2 },     { "MET_INT", 4 },   { "MET_UINT", 4 },
                                                     { "MET_LONG", 4 },       { "MET_ULONG", 4 }, { "MET_LONG_LONG", 8 },
@@ -364,20 +526,61 @@ MetaImageDataProblem(const std::string & path)
   std::error_code error;
   double present = 0.0;
   const std::string & data = keys["ElementDataFile"];
+  std::filesystem::path dataPath = path;
+  std::uint64_t dataStart = headerBytes;
   if (data == "LOCAL")
   {
     present = double(std::filesystem::file_size(path, error)) - double(headerBytes);
   }
   else if (data.find_first_of(" %") == std::string::npos && LowerCase(data) != "list")
   {
-    const std::filesystem::path dataPath = std::filesystem::path(path).parent_path() / data;
+    dataPath = std::filesystem::path(path).parent_path() / data;
+    dataStart = 0;
+    if (!std::filesystem::is_regular_file(dataPath, error))
+    {
+      return "its data file '" + dataPath.string() + "' (ElementDataFile) does not exist";
+    }
     present = double(std::filesystem::file_size(dataPath, error));
   }
   else
   {
     return {};
   }
-  if (!error && present < expected)
+  if (compressed && !error)
+  {
+    // ITK's MetaImage reader prints "Uncompress failed" for a damaged stream and goes on with zeros.
+    std::ifstream stream(dataPath, std::ios::binary);
+    stream.seekg(std::streamoff(dataStart));
+    const std::string packed((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+    z_stream inflater{};
+    if (inflateInit2(&inflater, 15 + 32) != Z_OK) // zlib or gzip, as MetaIO reads them
+    {
+      return {};
+    }
+    inflater.next_in = reinterpret_cast<Bytef *>(const_cast<char *>(packed.data()));
+    inflater.avail_in = uInt(std::min<std::size_t>(packed.size(), std::numeric_limits<uInt>::max()));
+    std::vector<unsigned char> buffer(1u << 16);
+    double inflated = 0.0;
+    int status = Z_OK;
+    while (status == Z_OK && inflated < expected)
+    {
+      inflater.next_out = buffer.data();
+      inflater.avail_out = uInt(buffer.size());
+      status = inflate(&inflater, Z_NO_FLUSH);
+      inflated += double(buffer.size() - inflater.avail_out);
+    }
+    inflateEnd(&inflater);
+    if (inflated < expected)
+    {
+      return "its compressed data inflate to " + std::to_string(ByteCount(inflated)) + " of the " +
+             (expected >= double(SaturatedBytes) ? std::string("more than 2^63")
+                                                 : std::to_string(ByteCount(expected))) +
+             " bytes its header declares (" + (status == Z_DATA_ERROR ? "not a zlib stream: damaged" : "truncated?") +
+             ")";
+    }
+    return {};
+  }
+  if (!error && !compressed && present < expected)
   {
     return "its data hold " + std::to_string(ByteCount(present)) + " of the " +
            (expected >= double(SaturatedBytes) ? std::string("more than 2^63") : std::to_string(ByteCount(expected))) +
@@ -400,6 +603,10 @@ CheckImageDataComplete(const std::string & path, const std::string & option)
   if (!measure)
   {
     return false;
+  }
+  if (!measure->HeaderProblem.empty())
+  {
+    throw InputError(option + " '" + path + "': its NIfTI header's " + measure->HeaderProblem);
   }
   if (measure->PresentBytes < measure->ExpectedBytes)
   {

@@ -54,6 +54,10 @@ NIfTI1(std::vector<std::int16_t> dims, std::int16_t datatype, std::int16_t bitpi
   Put<std::int16_t>(bytes, 70, datatype, bigEndian);
   Put<std::int16_t>(bytes, 72, bitpix, bigEndian);
   Put<float>(bytes, 108, 352.0F, bigEndian);
+  for (std::size_t d = 0; d < 8; ++d)
+  {
+    Put<float>(bytes, 76 + 4 * d, 1.0F, bigEndian); // pixdim: 1 mm voxels
+  }
   std::memcpy(bytes.data() + 344, "n+1", 4);
   return bytes;
 }
@@ -73,6 +77,10 @@ NIfTI2(std::vector<std::int64_t> dims, std::int16_t datatype, std::int16_t bitpi
     Put<std::int64_t>(bytes, 24 + 8 * d, dims[d]);
   }
   Put<std::int64_t>(bytes, 168, 544);
+  for (std::size_t d = 0; d < 8; ++d)
+  {
+    Put<double>(bytes, 104 + 8 * d, 1.0); // pixdim: 1 mm voxels
+  }
   return bytes;
 }
 
@@ -223,6 +231,31 @@ AppendBigEndian(Bytes & bytes, std::uint32_t value)
   }
 }
 
+TEST(ImageFileChecks, RefusesNIfTIGeometryITKWouldReplaceOrAbortOn)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("ImageFileChecks.Geometry");
+  Bytes zero = NIfTI1({ 2, 2, 2 }, 2, 8);
+  Put<float>(zero, 76 + 4 * 2, 0.0F); // pixdim[2] = 0: ITK would use 1
+  zero.resize(360, 0);
+  EXPECT_NE(ErrorOf(Write(folder, "zero.nii", zero)).find("pixdim[2] (the voxel size along axis 2) is 0"),
+            std::string::npos);
+  Bytes sform = NIfTI1({ 2, 2, 2 }, 2, 8);
+  Put<std::int16_t>(sform, 254, 1);                                        // sform_code scanner
+  Put<float>(sform, 296 + 4 * 3, std::numeric_limits<float>::quiet_NaN()); // srow_y[3]
+  sform.resize(360, 0);
+  EXPECT_NE(ErrorOf(Write(folder, "sform.nii", sform)).find("srow_y[3] is not a finite number (sform_code 1)"),
+            std::string::npos)
+    << ErrorOf(Write(folder, "sform.nii", sform));
+  // The same row unused (sform_code 0) is not read by ITK, so it is not refused.
+  Put<std::int16_t>(sform, 254, 0);
+  EXPECT_EQ(ErrorOf(Write(folder, "unused.nii", sform)), "");
+  Bytes quaternion = NIfTI2({ 2, 2, 2 }, 2, 8);
+  Put<std::int32_t>(quaternion, 344, 1);                                         // qform_code
+  Put<double>(quaternion, 352 + 8 * 4, std::numeric_limits<double>::infinity()); // qoffset_y
+  quaternion.resize(552, 0);
+  EXPECT_NE(ErrorOf(Write(folder, "q.nii", quaternion)).find("qoffset_y is not a finite number"), std::string::npos);
+}
+
 Bytes
 PNGChunk(const std::string & type, const Bytes & data)
 {
@@ -268,6 +301,13 @@ PNG(std::uint32_t width, std::uint32_t height, std::size_t rowsDeclared = 0)
 
 TEST(ImageFileChecks, WalksThePNGChunksAndInflatesTheRows)
 {
+  // libpng aborted the process on a CRC error and on a palette image without a palette.
+  {
+    const auto crcFolder = foldfree::testing::TestOutputDirectory("ImageFileChecks.PNGCRC");
+    Bytes crc = PNG(5, 4);
+    crc[8 + 8 + 2] ^= 1; // a bit of IHDR's width
+    EXPECT_EQ(PNGStructureProblem(Write(crcFolder, "crc.png", crc)), "chunk 1 fails its CRC check (damaged)");
+  }
   const auto folder = foldfree::testing::TestOutputDirectory("ImageFileChecks.PNG");
   EXPECT_EQ(PNGStructureProblem(Write(folder, "good.png", PNG(5, 4))), "");
   Bytes cut = PNG(5, 4);
@@ -306,12 +346,52 @@ TEST(ImageFileChecks, MeasuresMetaImageData)
             "its data hold 71 of the 72 bytes its header declares (DimSize 3 3, MET_FLOAT; truncated?)");
   const std::string lie = "NDims = 3\nDimSize = 1e300 1e300 1e300\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n";
   EXPECT_EQ(MetaImageDataProblem(Write(folder, "lie.mha", Bytes(lie.begin(), lie.end()))),
-            "its data hold 0 of the more than 2^63 bytes its header declares (DimSize 1e300 1e300 1e300, MET_UCHAR; "
-            "truncated?)");
-  // Compressed data are ITK's to measure.
+            "DimSize = 1e300 1e300 1e300: expected 3 whole numbers of voxels, each from 1 to 1e12");
+  // Compressed data are inflated: whole, cut, and noise (ITK printed "Uncompress failed" and read zeros).
   const std::string compressed =
     "NDims = 3\nDimSize = 4 3 2\nElementType = MET_SHORT\nCompressedData = True\nElementDataFile = LOCAL\n";
-  EXPECT_EQ(MetaImageDataProblem(Write(folder, "z.mha", Bytes(compressed.begin(), compressed.end()))), "");
+  Bytes raw(48);
+  for (std::size_t k = 0; k < raw.size(); ++k)
+  {
+    raw[k] = static_cast<unsigned char>(k * 37);
+  }
+  uLongf packedSize = compressBound(uLong(raw.size()));
+  Bytes packed(packedSize);
+  compress(packed.data(), &packedSize, raw.data(), uLong(raw.size()));
+  packed.resize(packedSize);
+  Bytes whole(compressed.begin(), compressed.end());
+  whole.insert(whole.end(), packed.begin(), packed.end());
+  EXPECT_EQ(MetaImageDataProblem(Write(folder, "z.mha", whole)), "");
+  whole.resize(whole.size() - packed.size() / 2);
+  EXPECT_NE(MetaImageDataProblem(Write(folder, "zcut.mha", whole)).find("compressed data inflate to"),
+            std::string::npos);
+  Bytes noise(compressed.begin(), compressed.end());
+  noise.insert(noise.end(), 64, 0xa7);
+  EXPECT_NE(MetaImageDataProblem(Write(folder, "znoise.mha", noise)).find("damaged"), std::string::npos)
+    << MetaImageDataProblem(Write(folder, "znoise.mha", noise));
+  // Geometry that MetaIO complains about on the console, reads as an empty image, or hands on as NaN.
+  for (const auto & [line, expected] : std::vector<std::pair<std::string, std::string>>{
+         { "DimSize = 0 3 2\n", "DimSize = 0 3 2: expected 3 whole numbers of voxels, each from 1 to 1e12" },
+         { "DimSize = 4 3\n", "DimSize = 4 3: expected 3" },
+         { "ElementSpacing = 1 nan 1\nDimSize = 4 3 2\n",
+           "ElementSpacing = 1 nan 1: expected 3 finite numbers, none of them 0" },
+         { "Offset = 0 0 1e309\nDimSize = 4 3 2\n", "Offset = 0 0 1e309: expected 3 finite numbers" },
+         { "TransformMatrix = 1 0 0 0 1 0 0 0\nDimSize = 4 3 2\n", "TransformMatrix = 1 0 0 0 1 0 0 0: expected 9" } })
+  {
+    const std::string text =
+      "ObjectType = Image\nNDims = 3\n" + line + "ElementType = MET_SHORT\nElementDataFile = LOCAL\n";
+    Bytes file(text.begin(), text.end());
+    file.resize(file.size() + 48, 0);
+    EXPECT_EQ(MetaImageDataProblem(Write(folder, "geometry.mha", file)).rfind(expected, 0), 0u)
+      << MetaImageDataProblem(Write(folder, "geometry.mha", file));
+  }
+  const std::string nine = "NDims = 9\nDimSize = 1 1 1 1 1 1 1 1 1\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n";
+  EXPECT_EQ(MetaImageDataProblem(Write(folder, "nine.mha", Bytes(nine.begin(), nine.end()))),
+            "NDims = 9: a MetaImage has 1 to 7 dimensions");
+  // A data file that is not there is named.
+  const std::string absent = "NDims = 1\nDimSize = 3\nElementType = MET_UCHAR\nElementDataFile = absent.raw\n";
+  EXPECT_NE(MetaImageDataProblem(Write(folder, "absent.mhd", Bytes(absent.begin(), absent.end()))).find("absent.raw"),
+            std::string::npos);
 }
 
 } // namespace

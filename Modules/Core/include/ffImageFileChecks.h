@@ -26,6 +26,9 @@ struct NIfTIDataMeasure
   std::array<std::uint64_t, 3> FirstNonFiniteVoxel{};
   /** Whether every voxel value was checked for NaN and infinity (floating-point data types). */
   bool ValuesChecked{ false };
+  /** What is wrong with the header's geometry, or "": a voxel size (pixdim) that is 0 or not finite (ITK would use
+   * 1 without a word), a non-finite quaternion, offset or sform row that is in use (ITK's vnl aborts the process). */
+  std::string HeaderProblem;
 };
 
 /** Measures `path` when it is named .nii or .nii.gz and starts with a NIfTI-1 or NIfTI-2 header (either byte
@@ -44,7 +47,8 @@ std::string
 MetaImageDataProblem(const std::string & path);
 
 /** Throws InputError naming `option` and `path` when the file's data are shorter than its header declares (NIfTI,
- * MetaImage, PNG) or a NIfTI file holds a NaN or infinite value (naming the first voxel). Returns whether every
+ * MetaImage, PNG), a NIfTI header's geometry is not finite (NIfTIDataMeasure::HeaderProblem) or a NIfTI file holds a
+ * NaN or infinite value (naming the first voxel). Returns whether every
  * value was checked for finiteness, so that a reader need not scan them again. Other formats are left to ITK. */
 bool
 CheckImageDataComplete(const std::string & path, const std::string & option);
