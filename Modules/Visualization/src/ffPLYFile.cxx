@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iterator>
 #include <map>
 #include <set>
@@ -55,6 +56,16 @@ PLYTypeSizes()
     { "float", 4 }, { "float32", 4 }, { "double", 8 }, { "float64", 8 }
   };
   return sizes;
+}
+
+/** `value` as a message shows it: whole numbers exactly up to 1e15, larger ones in scientific notation (a file's
+ * number may be 1e46, which no integer type holds). */
+std::string
+NumberText(double value)
+{
+  std::ostringstream text;
+  text << std::setprecision(15) << value;
+  return text.str();
 }
 
 bool
@@ -421,11 +432,11 @@ ReadPLY(const std::string & path)
         const double entries = body.Value(property.CountType);
         if (entries < 0.0 || entries > 1e6)
         {
-          body.Fail("lists " + std::to_string(std::int64_t(entries)) + " entries in '" + property.Name + "'");
+          body.Fail("lists " + NumberText(entries) + " entries in '" + property.Name + "'");
         }
         if (int(p) == cornerList && entries != 3.0)
         {
-          body.Fail("has " + std::to_string(int(entries)) + " corners; only triangles are read (triangulate it first)");
+          body.Fail("has " + NumberText(entries) + " corners; only triangles are read (triangulate it first)");
         }
         for (int k = 0; k < int(entries); ++k)
         {
@@ -434,7 +445,7 @@ ReadPLY(const std::string & path)
           {
             if (value < 0.0 || value >= double(vertexElement->Count))
             {
-              body.Fail("refers to vertex " + std::to_string(std::int64_t(value)) + ", outside 0.." +
+              body.Fail("refers to vertex " + NumberText(value) + ", outside 0.." +
                         std::to_string(std::int64_t(vertexElement->Count) - 1) + " (PLY indices start at 0)");
             }
             triangle[std::size_t(k)] = int(value);

@@ -444,6 +444,12 @@ TEST(SurfaceIO, RefusesMalformedPLYAndSTLThatCrashedVTK)
   ExpectReadError(WriteFile(folder / "range.ply", TetrahedronPLY("3 1 2 7")), { "face 4", "vertex 7", "0..3" });
   ExpectReadError(WriteFile(folder / "word.ply", TetrahedronPLY("3 1 2 x")), { "line 18", "'x' is not a number" });
   ExpectReadError(WriteFile(folder / "fraction.ply", TetrahedronPLY("3 1 2 2.5")), { "face 4", "not an integer" });
+  // A corner count no integer holds (found by ffFuzzSurfaceFile under UBSan: the message converted it to int).
+  ExpectReadError(
+    WriteFile(folder / "count.ply", TetrahedronPLY("34444444444444444444444444444444444444444444444 1 2 3")),
+    { "face 4", "lists 3.44444444444444e+46 entries" });
+  ExpectReadError(WriteFile(folder / "index.ply", TetrahedronPLY("3 1 2 1e300")),
+                  { "face 4", "refers to vertex 1e+300" });
   std::string nan = tetrahedron;
   nan.replace(nan.find("\n0 1 0\n"), 7, "\n0 nan 0\n");
   ExpectReadError(WriteFile(folder / "nan.ply", nan), { "line 13", "vertex 3", "not a finite number" });
