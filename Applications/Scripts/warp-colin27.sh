@@ -25,6 +25,9 @@ launcher=()
 if [[ -z "${DISPLAY:-}" ]] && command -v xvfb-run >/dev/null; then
   launcher=(xvfb-run -a -s "-screen 0 1280x1024x24 -nolisten tcp")
 fi
+# transform.h5 is the exact map as an ITK transform file (itk::FoldoverFreeRBFTransform; foldfree transform-points and
+# jacobian read it); displacement-transform.h5 the field as an itk::DisplacementFieldTransform, which 3D Slicer and
+# antsApplyTransforms load as they are.
 # --force: this folder belongs to the script; re-running replaces its own earlier results.
 # --kernel gaussian:30: on this swap the written 1 mm field passes the strict finite-difference test with it (0 of
 # 7.1 M voxels); the default biharmonic kernel has a cone point at every landmark, where 79 voxels fail it even with
@@ -37,7 +40,8 @@ fi
   --output "${output}/colin27-warped.nii.gz" \
   --displacement-field "${output}/displacement-field.nii.gz" \
   --jacobian "${output}/jacobian-determinant.nii.gz" \
-  --transform "${output}/transform.json" \
+  --transform "${output}/transform.h5" \
+  --displacement-transform "${output}/displacement-transform.h5" \
   --report "${output}/report.json" \
   --snapshots "${output}/snapshots" \
   --force

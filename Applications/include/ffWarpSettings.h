@@ -20,6 +20,9 @@ struct WarpSettings
   std::string InverseDisplacementField;
   std::string Jacobian;
   std::string Transform;
+  /** The field as an itk::DisplacementFieldTransform .h5 (Slicer, ANTs), and its inverse on the moving grid. */
+  std::string DisplacementTransform;
+  std::string InverseDisplacementTransform;
   std::string Report;
   /** The grid of a .vdb --moving file (default: its first grid). */
   std::string Grid;

@@ -1,24 +1,26 @@
-// foldfree jacobian: det J, folded voxels and SDlogJ of a displacement field written by any tool.
+// foldfree jacobian: det J, folded voxels and SDlogJ of a displacement field written by any tool, or of a transform
+// (ITK transform file, FoldFree JSON map) sampled on a reference grid.
 #include "ffJacobianCommand.h"
 #include "ffCommand.h"
+#include "ffITKTransformInput.h"
 #include "ffImageCommandSupport.h"
 #include "ffImageIO.h"
 #include "ffInputError.h"
 #include "ffVersion.h"
 
 #include "itkDisplacementFieldJacobianAnalysis.h"
-#include "itkImageIOBase.h"
-#include "itkImageIOFactory.h"
-#include "itkMetaDataObject.h"
 
 #include "ffCommandLine.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -29,6 +31,7 @@ namespace
 struct JacobianSettings
 {
   std::string Field;
+  std::string Reference;
   std::string Jacobian;
   std::string DigitalImage;
   std::string Mask;
@@ -38,63 +41,6 @@ struct JacobianSettings
 };
 
 using Clock = std::chrono::steady_clock;
-
-/** What the field file holds, from its header. */
-struct FieldInformation
-{
-  unsigned int Dimension{ 0 };
-  unsigned int Components{ 0 };
-  std::string ComponentTypeName;
-};
-
-/** Reads the header of the displacement field and checks that it is a 2-D or 3-D image with one vector component per
- * dimension. NIfTI stores a vector image as 5-D (x, y, z, t = 1, components) with intent "vector"; ITK's reader
- * presents that as a 3-D vector image, and a 2-D field as 3-D with one slice, which is taken as 2-D here. */
-FieldInformation
-ReadFieldInformation(const std::string & path)
-{
-  const itk::ImageIOBase::Pointer io = ReadImageHeader(path, "--field");
-  // NIfTI's displacement-vector intent (1006) holds RAS vectors, which ITK 5.2 reads as a scalar image; refuse it
-  // rather than analyse the wrong numbers.
-  std::string intent;
-  if (itk::ExposeMetaData<std::string>(io->GetMetaDataDictionary(), "intent_code", intent) && intent == "1006")
-  {
-    throw InputError("--field '" + path +
-                     "': a NIfTI file with intent NIFTI_INTENT_DISPVECT (1006), whose vectors ITK 5.2 cannot read "
-                     "correctly; convert it to an ITK vector image (intent 1007, LPS vectors, as ANTs writes) or to "
-                     ".mha/.nrrd");
-  }
-  FieldInformation information;
-  information.Components = io->GetNumberOfComponents();
-  information.ComponentTypeName = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());
-  const unsigned int fileDimension = io->GetNumberOfDimensions();
-  unsigned int dimension = fileDimension;
-  // Trailing axes of length 1 (a 2-D field stored as one slice) do not count, unless the components say otherwise.
-  while (dimension > 2 && dimension > information.Components && io->GetDimensions(dimension - 1) == 1)
-  {
-    --dimension;
-  }
-  information.Dimension = dimension;
-  if (information.Components == 1)
-  {
-    throw InputError("--field '" + path + "': a scalar image (" + std::to_string(fileDimension) +
-                     "-D, one component per voxel), not a displacement field; a field has one vector component per "
-                     "dimension (2 in 2-D, 3 in 3-D)");
-  }
-  if (dimension != 2 && dimension != 3)
-  {
-    throw InputError("--field '" + path + "': a " + std::to_string(dimension) + "-D image with " +
-                     std::to_string(information.Components) +
-                     " components per voxel; 2-D and 3-D displacement fields are supported");
-  }
-  if (information.Components != dimension)
-  {
-    throw InputError("--field '" + path + "': a " + std::to_string(dimension) + "-D image with " +
-                     std::to_string(information.Components) + " components per voxel; a " + std::to_string(dimension) +
-                     "-D displacement field has " + std::to_string(dimension) + " (u = T(x) - x in LPS mm)");
-  }
-  return information;
-}
 
 template <unsigned int VDimension, typename TFieldImage>
 typename itk::Image<unsigned char, VDimension>::Pointer
@@ -168,10 +114,68 @@ ToFloat(const itk::Image<double, VDimension> * image)
   return result;
 }
 
+/** det J statistics as the analysis reports them for its central differences, over the voxels where `mask` (if
+ * any) is non-zero: min, max, folded (det J <= 0), and the mean and population SD of log(clamp(det J, 1e-9, 1e9)). */
+struct DeterminantStatistics
+{
+  double Minimum{ std::numeric_limits<double>::infinity() };
+  double Maximum{ -std::numeric_limits<double>::infinity() };
+  std::size_t Folded{ 0 };
+  std::size_t Voxels{ 0 };
+  double MeanLog{ 0.0 };
+  double SDLog{ 0.0 };
+};
+
+template <unsigned int VDimension>
+DeterminantStatistics
+Statistics(const itk::Image<double, VDimension> * determinant, const itk::Image<unsigned char, VDimension> * mask)
+{
+  DeterminantStatistics statistics;
+  const double * values = determinant->GetBufferPointer();
+  const unsigned char * inside = mask ? mask->GetBufferPointer() : nullptr;
+  const std::size_t voxels = determinant->GetBufferedRegion().GetNumberOfPixels();
+  double sum = 0.0;
+  double sumSquares = 0.0;
+  for (std::size_t i = 0; i < voxels; ++i)
+  {
+    if (inside != nullptr && inside[i] == 0)
+    {
+      continue;
+    }
+    const double value = values[i];
+    statistics.Minimum = std::min(statistics.Minimum, value);
+    statistics.Maximum = std::max(statistics.Maximum, value);
+    statistics.Folded += value <= 0.0 ? 1 : 0;
+    const double logValue = std::log(std::clamp(value, 1e-9, 1e9));
+    sum += logValue;
+    sumSquares += logValue * logValue;
+    ++statistics.Voxels;
+  }
+  if (statistics.Voxels > 0)
+  {
+    statistics.MeanLog = sum / double(statistics.Voxels);
+    statistics.SDLog =
+      std::sqrt(std::max(0.0, sumSquares / double(statistics.Voxels) - statistics.MeanLog * statistics.MeanLog));
+  }
+  return statistics;
+}
+
+/** What is measured: a field read from --field, or a transform input sampled on --reference. */
+template <unsigned int VDimension>
+struct JacobianInput
+{
+  typename itk::Image<itk::Vector<double, VDimension>, VDimension>::Pointer Field;
+  /** det J from the transform's own Jacobian at the voxel centres; null for the field route. */
+  typename itk::Image<double, VDimension>::Pointer AnalyticDeterminant;
+  TransformInputKind Kind{ TransformInputKind::DisplacementField };
+  std::string ComponentTypeName; // of a field file; "" for a sampled transform
+  std::string Description;       // of a sampled transform
+};
+
 template <unsigned int VDimension>
 int
 RunJacobian(const JacobianSettings & settings,
-            const FieldInformation & information,
+            const JacobianInput<VDimension> & input,
             std::ostream & out,
             std::ostream & err)
 {
@@ -181,7 +185,8 @@ RunJacobian(const JacobianSettings & settings,
   const auto start = Clock::now();
   StagedOutputs staged;
 
-  const typename FieldType::Pointer field = ReadImage<FieldType>(settings.Field, "--field");
+  const typename FieldType::Pointer field = input.Field;
+  const bool analytic = input.AnalyticDeterminant.IsNotNull();
   typename AnalysisType::MaskImageType::Pointer mask;
   if (!settings.Mask.empty())
   {
@@ -211,15 +216,22 @@ RunJacobian(const JacobianSettings & settings,
   {
     throw InputError("--field '" + settings.Field + "': " + error.GetDescription());
   }
+  DeterminantStatistics analyticStatistics;
+  if (analytic)
+  {
+    analyticStatistics = Statistics<VDimension>(input.AnalyticDeterminant.GetPointer(), mask.GetPointer());
+  }
   const double analysisSeconds = SecondsSince(analysisStart);
   progress.reset();
 
   const auto writeStart = Clock::now();
   if (!settings.Jacobian.empty())
   {
-    WriteImage(ToFloat<VDimension>(analysis->GetJacobianDeterminantImage()).GetPointer(),
-               staged.Stage(settings.Jacobian),
-               settings.Jacobian);
+    WriteImage(
+      ToFloat<VDimension>(analytic ? input.AnalyticDeterminant.GetPointer() : analysis->GetJacobianDeterminantImage())
+        .GetPointer(),
+      staged.Stage(settings.Jacobian),
+      settings.Jacobian);
   }
   if (!settings.DigitalImage.empty())
   {
@@ -238,9 +250,13 @@ RunJacobian(const JacobianSettings & settings,
   report["command"] = "jacobian";
   report["version"] = VersionString();
   report["field"] = settings.Field;
+  report["input_kind"] = TransformInputKindName(input.Kind);
+  report["reference"] = settings.Reference.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Reference);
+  report["transform"] = input.Description.empty() ? nlohmann::json(nullptr) : nlohmann::json(input.Description);
   report["mask"] = settings.Mask.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Mask);
   report["dimension"] = VDimension;
-  report["component_type"] = information.ComponentTypeName;
+  report["component_type"] =
+    input.ComponentTypeName.empty() ? nlohmann::json(nullptr) : nlohmann::json(input.ComponentTypeName);
   report["size"] = nlohmann::json::array();
   report["spacing"] = nlohmann::json::array();
   report["origin"] = nlohmann::json::array();
@@ -270,6 +286,19 @@ RunJacobian(const JacobianSettings & settings,
   report["non_diffeomorphic_volume_units"] = volumeUnits;
   report["mean_log_j"] = analysis->GetMeanLogJacobian();
   report["sd_log_j"] = analysis->GetSDLogJacobian();
+  report["jacobian_image"] = analytic ? "analytic" : "central differences";
+  if (analytic)
+  {
+    report["analytic_det_j"] = {
+      { "min", analyticStatistics.Minimum },          { "max", analyticStatistics.Maximum },
+      { "folded_voxels", analyticStatistics.Folded }, { "folded_fraction", fraction(analyticStatistics.Folded) },
+      { "mean_log_j", analyticStatistics.MeanLog },   { "sd_log_j", analyticStatistics.SDLog }
+    };
+  }
+  else
+  {
+    report["analytic_det_j"] = nullptr;
+  }
   report["outputs"] = { { "jacobian", settings.Jacobian }, { "digital_image", settings.DigitalImage } };
   report["seconds"] = { { "read", readSeconds },
                         { "analysis", analysisSeconds },
@@ -288,14 +317,25 @@ RunJacobian(const JacobianSettings & settings,
     sizeText << (d ? " x " : "") << size[d];
     spacingText << (d ? " x " : "") << field->GetSpacing()[d];
   }
-  out << std::setprecision(6) << "foldfree jacobian: '" << settings.Field << "', " << VDimension << "-D, "
-      << sizeText.str() << " = " << voxels << " voxels, spacing " << spacingText.str() << " mm";
+  out << std::setprecision(6) << "foldfree jacobian: '" << settings.Field << "', " << VDimension << "-D, ";
+  if (!settings.Reference.empty())
+  {
+    out << TransformInputKindName(input.Kind) << " (" << input.Description << ") sampled on the grid of '"
+        << settings.Reference << "', ";
+  }
+  out << sizeText.str() << " = " << voxels << " voxels, spacing " << spacingText.str() << " mm";
   if (mask)
   {
     out << "; " << inStatistics << " voxels in the mask '" << settings.Mask << "'";
   }
-  out << "\n"
-      << "det J (central differences): min " << analysis->GetMinimumJacobianDeterminant() << ", max "
+  out << "\n";
+  if (analytic)
+  {
+    out << "det J (analytic, the transform's Jacobian at the voxel centres): min " << analyticStatistics.Minimum
+        << ", max " << analyticStatistics.Maximum << "; folded voxels (det J <= 0): " << analyticStatistics.Folded
+        << " (" << 100.0 * fraction(analyticStatistics.Folded) << " %); SDlogJ " << analyticStatistics.SDLog << "\n";
+  }
+  out << "det J (central differences): min " << analysis->GetMinimumJacobianDeterminant() << ", max "
       << analysis->GetMaximumJacobianDeterminant()
       << "; folded voxels (det J <= 0): " << analysis->GetCentralDifferenceFoldedVoxels() << " ("
       << 100.0 * fraction(analysis->GetCentralDifferenceFoldedVoxels()) << " %)\n"
@@ -312,10 +352,46 @@ RunJacobian(const JacobianSettings & settings,
       out << "wrote " << what << " '" << path << "'\n";
     }
   };
-  listed("det J image", settings.Jacobian);
+  listed(analytic ? "det J image (analytic)" : "det J image", settings.Jacobian);
   listed("digital-diffeomorphism image", settings.DigitalImage);
   listed("report", settings.Report);
   return ExitSuccess;
+}
+template <unsigned int VDimension>
+int
+RunFieldFileOf(const JacobianSettings & settings,
+               const DisplacementFieldInformation & information,
+               std::ostream & out,
+               std::ostream & err)
+{
+  JacobianInput<VDimension> input;
+  input.Field = ReadImage<itk::Image<itk::Vector<double, VDimension>, VDimension>>(settings.Field, "--field");
+  input.ComponentTypeName = information.ComponentTypeName;
+  return RunJacobian<VDimension>(settings, input, out, err);
+}
+
+int
+RunFieldFile(const JacobianSettings & settings, std::ostream & out, std::ostream & err)
+{
+  const DisplacementFieldInformation information = ReadDisplacementFieldInformation(settings.Field, "--field");
+  return information.Dimension == 2 ? RunFieldFileOf<2>(settings, information, out, err)
+                                    : RunFieldFileOf<3>(settings, information, out, err);
+}
+
+template <unsigned int VDimension>
+int
+RunSampled(const JacobianSettings & settings, TransformInputKind kind, std::ostream & out, std::ostream & err)
+{
+  const typename itk::ImageBase<VDimension>::Pointer grid =
+    ReadReferenceGrid<VDimension>(settings.Reference, "--reference");
+  SampledTransform<VDimension> sampled =
+    SampleTransformInput<VDimension>(settings.Field, "--field", kind, grid.GetPointer());
+  JacobianInput<VDimension> input;
+  input.Field = sampled.Field;
+  input.AnalyticDeterminant = sampled.AnalyticDeterminant;
+  input.Kind = kind;
+  input.Description = sampled.Description;
+  return RunJacobian<VDimension>(settings, input, out, err);
 }
 } // namespace
 
@@ -332,6 +408,12 @@ RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, st
     "Folded voxels are counted two ways: det J <= 0 by central differences, and the digital-diffeomorphism test of\n"
     "Liu et al. (IJCV 2024: a voxel folds if any of its finite-difference stencils, 4 in 2-D and 10 in 3-D, has a\n"
     "determinant <= 0). SDlogJ is the standard deviation of log(clamp(det J, 1e-9, 1e9)) as in Learn2Reg.\n"
+    "The input may also be a transform, sampled at the voxel centres of --reference IMAGE: an ITK transform file\n"
+    "(.h5, .tfm, .txt, .mat; affine, BSpline, DisplacementFieldTransform, composite, FoldoverFreeRBFTransform) or a\n"
+    "FoldFree JSON map (foldfree warp --transform). Its displacement field on that grid is analysed as above, and\n"
+    "where the transform has a Jacobian of its own (linear transforms, FoldFree maps, composites of these) det J is\n"
+    "also computed analytically there; --jacobian then writes the analytic det J. A displacement field with\n"
+    "--reference is resampled onto that grid (linear interpolation, 0 outside the field).\n"
     "Exit status 0 whether or not folds are found (this is a measurement); 1 on bad input.",
     "foldfree jacobian"
   };
@@ -339,8 +421,13 @@ RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, st
     .add_option("-i,--field",
                 settings.Field,
                 "Displacement field: 2-D or 3-D vector image with 2 or 3 components (NIfTI .nii/.nii.gz as ITK and "
-                "ANTs write it, MetaImage .mha/.mhd, NRRD .nrrd)")
+                "ANTs write it, MetaImage .mha/.mhd, NRRD .nrrd); or, with --reference, an ITK transform file (.h5, "
+                ".tfm, .txt, .mat) or a FoldFree JSON map")
     ->required();
+  app.add_option("--reference",
+                 settings.Reference,
+                 "Image whose grid (size, origin, spacing, direction) a transform input is sampled on (needed for a "
+                 "transform file or JSON map; optional for a field, which it resamples)");
   app.add_option(
     "-j,--jacobian", settings.Jacobian, "Write the central-difference det J image (float, the field's grid)");
   app.add_option("--digital-image",
@@ -360,35 +447,44 @@ RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, st
     return *done;
   }
 
-  return RunReportingErrors("jacobian",
-                            err,
-                            [&]() -> int
-                            {
-                              const auto checkOutput =
-                                [&settings](const std::string & path, const std::string & option, bool image)
-                              {
-                                if (!path.empty())
-                                {
-                                  CheckOutputPath(path, settings.Force, option);
-                                  if (image)
-                                  {
-                                    CheckImageOutputFormat(path, option);
-                                  }
-                                }
-                              };
-                              checkOutput(settings.Jacobian, "--jacobian", true);
-                              checkOutput(settings.DigitalImage, "--digital-image", true);
-                              checkOutput(settings.Report, "--report", false);
-                              CheckDistinctPaths({ settings.Field, settings.Mask },
-                                                 { settings.Jacobian, settings.DigitalImage, settings.Report });
+  return RunReportingErrors(
+    "jacobian",
+    err,
+    [&]() -> int
+    {
+      const auto checkOutput = [&settings](const std::string & path, const std::string & option, bool image)
+      {
+        if (!path.empty())
+        {
+          CheckOutputPath(path, settings.Force, option);
+          if (image)
+          {
+            CheckImageOutputFormat(path, option);
+          }
+        }
+      };
+      checkOutput(settings.Jacobian, "--jacobian", true);
+      checkOutput(settings.DigitalImage, "--digital-image", true);
+      checkOutput(settings.Report, "--report", false);
+      CheckDistinctPaths({ settings.Field, settings.Mask, settings.Reference },
+                         { settings.Jacobian, settings.DigitalImage, settings.Report });
 
-                              const FieldInformation information = ReadFieldInformation(settings.Field);
-                              if (information.Dimension == 2)
-                              {
-                                return RunJacobian<2>(settings, information, out, err);
-                              }
-                              return RunJacobian<3>(settings, information, out, err);
-                            });
+      const TransformInputKind kind = DetectTransformInputKind(settings.Field, "--field");
+      if (kind != TransformInputKind::DisplacementField && settings.Reference.empty())
+      {
+        err << "foldfree jacobian: --field '" << settings.Field << "' is "
+            << (kind == TransformInputKind::ITKTransformFile ? "an " : "a ") << TransformInputKindName(kind)
+            << ", which has no grid of its own: give --reference IMAGE, the grid to sample "
+               "it on\n";
+        return ExitUsage;
+      }
+      if (settings.Reference.empty())
+      {
+        return RunFieldFile(settings, out, err);
+      }
+      return ReferenceGridDimension(settings.Reference, "--reference") == 2 ? RunSampled<2>(settings, kind, out, err)
+                                                                            : RunSampled<3>(settings, kind, out, err);
+    });
 }
 
 } // namespace foldfree

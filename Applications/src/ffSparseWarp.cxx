@@ -8,6 +8,7 @@
 #include "ffInputError.h"
 #include "ffIterationReport.h"
 #include "ffSparseGridWarp.h"
+#include "ffTransformFileOutput.h"
 #include "ffVersion.h"
 #include "itkVDBGridConversion.h"
 
@@ -81,6 +82,12 @@ CheckSparseWarpSettings(const WarpSettings & settings)
          "--inverse-displacement-field",
          "write the map with --transform and invert points with foldfree transform-points --inverse");
   refuse(settings.Snapshots, "--snapshots", "convert the result to an image first");
+  refuse(settings.DisplacementTransform,
+         "--displacement-transform",
+         "a sparse grid has no dense field; write the exact map with --transform T.h5");
+  refuse(settings.InverseDisplacementTransform,
+         "--inverse-displacement-transform",
+         "write the map with --transform and invert points with foldfree transform-points --inverse");
   if (settings.DigitalDiffeomorphism == "enforce")
   {
     throw InputError("--digital-diffeomorphism enforce: the finite-difference test runs on dense grids only; a .vdb "
@@ -177,7 +184,14 @@ RunSparseWarp(const WarpSettings & settings,
                               { "residual_mm", largestResidual } };
   if (!settings.Transform.empty())
   {
-    WriteCompositeMap<3>(staged.Stage(settings.Transform), result.Map, VersionString(), metadata.dump());
+    if (TransformOutputKind(settings.Transform, "--transform") == TransformFileKind::ITK)
+    {
+      WriteFoldoverFreeTransformFile<3>(result.Map, staged.Stage(settings.Transform), settings.Transform);
+    }
+    else
+    {
+      WriteCompositeMap<3>(staged.Stage(settings.Transform), result.Map, VersionString(), metadata.dump());
+    }
   }
   const double writeSeconds = SecondsSince(writeStart);
 

@@ -43,6 +43,9 @@ struct TetWarpSettings
   unsigned int SmoothIterations{ 0 };
   std::string MeshCoordinates{ "LPS" };
   std::string Landmarks;
+  std::string FixedLandmarks;
+  std::string MovingLandmarks;
+  // The spellings before 0.2 of --fixed-landmarks and --moving-landmarks: deprecated, removed after 0.2.
   std::string SourceLandmarks;
   std::string TargetLandmarks;
   std::string Output;
@@ -200,8 +203,8 @@ RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & 
   const auto readStart = Clock::now();
   const LandmarkPairs landmarks =
     settings.Landmarks.empty()
-      ? ReadLandmarkPairs(settings.SourceLandmarks,
-                          settings.TargetLandmarks,
+      ? ReadLandmarkPairs(settings.FixedLandmarks,
+                          settings.MovingLandmarks,
                           nullptr,
                           settings.PairByOrder ? LandmarkPairing::ByOrder : LandmarkPairing::Automatic)
       : ReadLandmarkPairs(settings.Landmarks);
@@ -246,18 +249,18 @@ RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & 
   using FilterType = itk::FoldoverFreeLandmarkWarpMeshFilter<ITKTetrahedralMeshType>;
   auto filter = FilterType::New();
   filter->SetInput(itkMesh);
-  FilterType::LandmarkContainer source(static_cast<std::size_t>(landmarks.Fixed.rows()));
-  FilterType::LandmarkContainer target(source.size());
-  for (std::size_t k = 0; k < source.size(); ++k)
+  FilterType::LandmarkContainer fixed(static_cast<std::size_t>(landmarks.Fixed.rows()));
+  FilterType::LandmarkContainer moving(fixed.size());
+  for (std::size_t k = 0; k < fixed.size(); ++k)
   {
     for (unsigned int d = 0; d < 3; ++d)
     {
-      source[k][d] = landmarks.Fixed(Eigen::Index(k), d);
-      target[k][d] = landmarks.Moving(Eigen::Index(k), d);
+      fixed[k][d] = landmarks.Fixed(Eigen::Index(k), d);
+      moving[k][d] = landmarks.Moving(Eigen::Index(k), d);
     }
   }
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   filter->SetOptions(options);
   if (progress)
   {
@@ -360,7 +363,7 @@ RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & 
     { "label", settings.LabelImage.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Label) },
     { "mesh_coordinates", settings.MeshCoordinates },
     { "landmarks",
-      settings.Landmarks.empty() ? nlohmann::json{ settings.SourceLandmarks, settings.TargetLandmarks }
+      settings.Landmarks.empty() ? nlohmann::json{ settings.FixedLandmarks, settings.MovingLandmarks }
                                  : nlohmann::json(settings.Landmarks) }
   };
   report["mesh"] = { { "vertices", mesh.Vertices.rows() },
@@ -460,8 +463,9 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
     "Deform a tetrahedral mesh onto landmarks without inverting any tetrahedron (thesis Ch. 4).\n"
     "The mesh is a tetrahedral mesh file (.vtu, TetGen .node/.ele), or is made by TetGen from closed triangle\n"
     "surfaces (.off .stl .ply .obj .vtp; several --mesh for nested walls or layers) or from one region of a label\n"
-    "map (marching cubes). Landmarks are a forward map of the mesh: each source point (the fixed_* columns of a\n"
-    "pair CSV) goes to its target (moving_*); they may be mesh vertices or any points. The iteration of\n"
+    "map (marching cubes). ITK's vocabulary: the mesh is in the fixed space, and the map takes each fixed landmark\n"
+    "(--fixed-landmarks, the fixed_* columns of a pair CSV) to its moving landmark (--moving-landmarks, moving_*),\n"
+    "and every mesh point with it; landmarks may be mesh vertices or any points. The iteration of\n"
     "foldfree warp moves the vertices, and every step is shortened until no tetrahedron has a non-positive volume.\n"
     "Coordinates: landmark CSV files are used as they are; Slicer .fcsv/.mrk.json are converted to LPS; mesh files\n"
     "are LPS unless --mesh-coordinates RAS (outputs are written in the coordinates of the mesh files).\n"
@@ -484,25 +488,28 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
   auto * pairs = app.add_option(
     "-l,--landmarks",
     settings.Landmarks,
-    "Landmark pair CSV, header fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z[,label]: fixed = source, moving = "
-    "target");
-  auto * sourceLandmarks = app.add_option("--source-landmarks",
-                                          settings.SourceLandmarks,
-                                          "Source points: Slicer .fcsv/.mrk.json, CSV with header x,y,z, elastix .pts");
-  auto * targetLandmarks =
-    app.add_option("--target-landmarks",
-                   settings.TargetLandmarks,
-                   "Their targets (same formats; paired by label or order, see --pair-by-order)");
-  pairs->excludes(sourceLandmarks)->excludes(targetLandmarks);
-  sourceLandmarks->needs(targetLandmarks);
-  targetLandmarks->needs(sourceLandmarks);
-  app
-    .add_flag("--pair-by-order",
-              settings.PairByOrder,
-              "Pair the source and target landmarks by their order in the files, whatever their labels (default: by "
-              "label when both files label every point with the same unique labels, by order when they share no "
-              "label; labels that match only in part are an error naming them)")
-    ->needs(sourceLandmarks);
+    "Landmark pair CSV, header fixed_x,fixed_y,fixed_z,moving_x,moving_y,moving_z[,label]: fixed = where a mesh "
+    "point is, moving = where it must go");
+  auto * fixedLandmarks = app.add_option(
+    "--fixed-landmarks",
+    settings.FixedLandmarks,
+    "Landmarks in the fixed space, the mesh's: Slicer .fcsv/.mrk.json, CSV with header x,y,z, elastix .pts");
+  auto * movingLandmarks = app.add_option("--moving-landmarks",
+                                          settings.MovingLandmarks,
+                                          "Where each fixed landmark must go, in the moving space (same formats; "
+                                          "paired by label or order, see --pair-by-order)");
+  // The spellings before 0.2, hidden from --help; a deprecation line is printed below when they are used.
+  auto * sourceLandmarks = app.add_option("--source-landmarks", settings.SourceLandmarks)->group("");
+  auto * targetLandmarks = app.add_option("--target-landmarks", settings.TargetLandmarks)->group("");
+  // The hidden spellings are checked against --landmarks after parsing (CLI11 names a hidden option ""), and
+  // --fixed-/--moving-landmarks need each other once the spellings are merged.
+  pairs->excludes(fixedLandmarks)->excludes(movingLandmarks);
+  auto * pairByOrder = app.add_flag(
+    "--pair-by-order",
+    settings.PairByOrder,
+    "Pair the fixed and moving landmarks by their order in the files, whatever their labels (with --fixed-landmarks; "
+    "default: by label when both files label every point with the same unique labels, by order when they share no "
+    "label; labels that match only in part are an error naming them)");
   app
     .add_option("-o,--output",
                 settings.Output,
@@ -562,14 +569,75 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
   {
     return *done;
   }
+  // The deprecated spellings: one line each on stderr, then the same as the new ones; both spellings is an error.
+  // (CLI11's get_name() is empty for a hidden option, so the names are spelled out.)
+  struct Spelling
+  {
+    const char * Current;
+    const char * Deprecated;
+    const CLI::Option * CurrentOption;
+    const CLI::Option * DeprecatedOption;
+    std::string * Value;
+    const std::string * DeprecatedValue;
+  };
+  for (const Spelling & spelling : { Spelling{ "--fixed-landmarks",
+                                               "--source-landmarks",
+                                               fixedLandmarks,
+                                               sourceLandmarks,
+                                               &settings.FixedLandmarks,
+                                               &settings.SourceLandmarks },
+                                     Spelling{ "--moving-landmarks",
+                                               "--target-landmarks",
+                                               movingLandmarks,
+                                               targetLandmarks,
+                                               &settings.MovingLandmarks,
+                                               &settings.TargetLandmarks } })
+  {
+    if (spelling.DeprecatedOption->count() == 0)
+    {
+      continue;
+    }
+    if (pairs->count() > 0)
+    {
+      app.exit(CLI::ExcludesError("--landmarks", spelling.Deprecated), out, err);
+      return ExitUsage;
+    }
+    if (spelling.CurrentOption->count() > 0)
+    {
+      app.exit(CLI::ExcludesError(std::string(spelling.Deprecated) + " is the deprecated spelling of " +
+                                    spelling.Current + "; give only " + spelling.Current,
+                                  CLI::ExitCodes::ExcludesError),
+               out,
+               err);
+      return ExitUsage;
+    }
+    err << "foldfree tetwarp: " << spelling.Deprecated << " is deprecated, use " << spelling.Current
+        << " (it will be removed after 0.2)\n";
+    *spelling.Value = *spelling.DeprecatedValue;
+  }
+  const bool fixedGiven = fixedLandmarks->count() > 0 || sourceLandmarks->count() > 0;
+  const bool movingGiven = movingLandmarks->count() > 0 || targetLandmarks->count() > 0;
+  if (fixedGiven != movingGiven)
+  {
+    app.exit(fixedGiven ? CLI::RequiresError("--fixed-landmarks", "--moving-landmarks")
+                        : CLI::RequiresError("--moving-landmarks", "--fixed-landmarks"),
+             out,
+             err);
+    return ExitUsage;
+  }
+  if (pairByOrder->count() > 0 && !fixedGiven)
+  {
+    app.exit(CLI::RequiresError("--pair-by-order", "--fixed-landmarks"), out, err);
+    return ExitUsage;
+  }
   if (settings.Meshes.empty() && settings.LabelImage.empty())
   {
     app.exit(CLI::RequiredError("--mesh or --label-image"), out, err);
     return ExitUsage;
   }
-  if (settings.Landmarks.empty() && settings.SourceLandmarks.empty())
+  if (settings.Landmarks.empty() && !fixedGiven)
   {
-    app.exit(CLI::RequiredError("--landmarks or --source-landmarks with --target-landmarks"), out, err);
+    app.exit(CLI::RequiredError("--landmarks or --fixed-landmarks with --moving-landmarks"), out, err);
     return ExitUsage;
   }
   return RunReportingErrors(
@@ -611,7 +679,7 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
       }
       std::vector<std::string> inputs = settings.Meshes;
       inputs.insert(inputs.end(),
-                    { settings.LabelImage, settings.Landmarks, settings.SourceLandmarks, settings.TargetLandmarks });
+                    { settings.LabelImage, settings.Landmarks, settings.FixedLandmarks, settings.MovingLandmarks });
       CheckDistinctPaths(inputs, outputs);
       std::unique_ptr<tbb::global_control> threads;
       if (settings.Threads > 0)
@@ -620,8 +688,8 @@ RunTetWarpCommand(const std::vector<std::string> & args, std::ostream & out, std
       }
       return RunTetWarp(settings, out, err);
     },
-    settings.Landmarks.empty() ? settings.SourceLandmarks : settings.Landmarks,
-    settings.Landmarks.empty() ? settings.TargetLandmarks : settings.Landmarks);
+    settings.Landmarks.empty() ? settings.FixedLandmarks : settings.Landmarks,
+    settings.Landmarks.empty() ? settings.MovingLandmarks : settings.Landmarks);
 }
 
 } // namespace foldfree

@@ -1,4 +1,5 @@
-// foldfree transform-points: maps landmark/point files through a map saved by `foldfree warp --transform`.
+// foldfree transform-points: maps landmark/point files through a map saved by `foldfree warp --transform`, an ITK
+// transform file or a displacement field.
 #include "ffTransformPointsCommand.h"
 #include "ffFileExtension.h"
 #include "ffInputFileCheck.h"
@@ -7,6 +8,7 @@
 #include "ffImageCommandSupport.h"
 #include "ffInputError.h"
 #include "ffLandmarkFileIO.h"
+#include "ffTransformInput.h"
 
 #include "ffCommandLine.h"
 
@@ -31,6 +33,8 @@ struct TransformPointsSettings
   std::string Output;
   std::string Reference;
   std::string CoordinateSystemName; // "" = the output format's default
+  std::string TransformixPointName{ "input" };
+  bool AntsCsv{ false };
   bool Inverse{ false };
   double Tolerance{ 1e-10 };
   bool Force{ false };
@@ -91,7 +95,10 @@ struct MappedPoints
 {
   Eigen::MatrixXd Points; // #P by 3, LPS
   double MaximumDisplacement{ 0.0 };
-  std::size_t Steps{ 0 };
+  unsigned int Dimension{ 0 };
+  std::string Description; // what the points went through
+  Eigen::Index PointsOutsideField{ 0 };
+  bool NumericalInverse{ false };
 };
 
 template <unsigned int VDimension>
@@ -144,7 +151,9 @@ MapPoints(const TransformPointsSettings & settings, const LandmarkSet & input)
     }
   }
   MappedPoints result;
-  result.Steps = map.GetNumberOfSteps();
+  result.Dimension = VDimension;
+  result.Description = std::to_string(VDimension) + "-D FoldFree map (" + std::to_string(map.GetNumberOfSteps()) +
+                       (map.GetNumberOfSteps() == 1 ? " step)" : " steps)");
   result.Points = Eigen::MatrixXd::Zero(points.rows(), 3);
   for (Eigen::Index k = 0; k < points.rows(); ++k)
   {
@@ -156,6 +165,25 @@ MapPoints(const TransformPointsSettings & settings, const LandmarkSet & input)
   }
   return result;
 }
+
+MappedPoints
+MapThroughITK(const TransformPointsSettings & settings, TransformInputKind kind, const LandmarkSet & input)
+{
+  const ITKPointMapping mapping = MapPointsThroughITKInput(
+    settings.Transform, "--transform", kind, input.Points, settings.Points, settings.Inverse, settings.Tolerance);
+  MappedPoints result;
+  result.Points = mapping.Points;
+  result.Dimension = mapping.Dimension;
+  result.Description = std::to_string(mapping.Dimension) + "-D " + mapping.Description;
+  result.PointsOutsideField = mapping.PointsOutsideField;
+  result.NumericalInverse = mapping.NumericalInverse;
+  for (Eigen::Index k = 0; k < input.Points.rows(); ++k)
+  {
+    result.MaximumDisplacement =
+      std::max(result.MaximumDisplacement, (mapping.Points.row(k) - input.Points.row(k)).norm());
+  }
+  return result;
+}
 } // namespace
 
 int
@@ -164,21 +192,31 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
   TransformPointsSettings settings;
   CLI::App app{
     "Map points through a transform saved by `foldfree warp --transform T.json` (Documentation/TransformFile.md),\n"
-    "or through its inverse.\n"
+    "an ITK transform file (.h5, .tfm, .txt, .mat: affine, BSpline, displacement field, composite, FoldFree's\n"
+    "FoldoverFreeRBFTransform; what ANTs and Slicer write) or a displacement field image (.nii, .nii.gz, .mha, .mhd,\n"
+    ".nrrd: u(x) = T(x) - x in LPS mm, ITK/ANTs/Slicer/FoldFree, linear interpolation, u = 0 outside its grid),\n"
+    "or through its inverse. The kind is recognised from the file's content and extension.\n"
     "Direction: T follows ITK's convention, it maps fixed-space (output-grid) points to moving-space points, so a\n"
     "fixed landmark goes to its moving landmark. --inverse maps moving-space points back to fixed space (the steps\n"
-    "are undone last to first, each by Newton's method to --tolerance).\n"
+    "are undone last to first, each by Newton's method to --tolerance; ITK transforms use their own inverse where\n"
+    "they have one (affine), fields and the rest are inverted per point by Newton's method on T(x) = y; points that\n"
+    "do not converge are an error naming them, and nothing is written).\n"
     "Coordinates are ITK physical space (LPS, mm) inside; Slicer .fcsv/.mrk.json files are read as RAS unless their\n"
     "header says LPS. Labels are kept, in the same order.",
     "foldfree transform-points"
   };
-  app.add_option("-t,--transform", settings.Transform, "Transform file written by foldfree warp --transform (JSON)")
+  app
+    .add_option("-t,--transform",
+                settings.Transform,
+                "FoldFree JSON map (foldfree warp --transform), ITK transform file (.h5, .hdf5, .tfm, .txt, .mat) or "
+                "displacement field (.nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr)")
     ->required();
   app
     .add_option("-p,--points",
                 settings.Points,
-                "Points to map: Slicer .fcsv or .mrk.json, CSV/TXT with header x,y,z[,label] (LPS mm), or elastix .pts "
-                "(point, or index with --reference); for a 2-D transform every point must have z = 0")
+                "Points to map: Slicer .fcsv or .mrk.json, CSV/TXT with header x,y,z[,label] (LPS mm; ANTs' x,y,z,t "
+                "too), elastix .pts (point, or index with --reference), or transformix outputpoints.txt (see "
+                "--transformix-point); for a 2-D transform every point must have z = 0")
     ->required();
   app
     .add_option("-o,--output",
@@ -187,6 +225,18 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
                 "physical `point` coordinates)")
     ->required();
   app.add_flag("--inverse", settings.Inverse, "Apply T^-1: map moving-space points back to fixed space");
+  app
+    .add_option("--transformix-point",
+                settings.TransformixPointName,
+                "Which point of a transformix outputpoints.txt to read: input (InputPoint, the fixed-space point "
+                "transformix was given) or output (OutputPoint, its image through the elastix transform)")
+    ->capture_default_str()
+    ->check(CLI::IsMember({ "input", "output" }, CLI::ignore_case));
+  app.add_flag("--ants-csv",
+               settings.AntsCsv,
+               "Write the .csv output as ANTs' antsApplyTransformsToPoints reads it: header x,y,z,t (LPS mm; t from "
+               "the input's t column, else 0), plus label only where every label is a number (automatic when the "
+               "input is such a CSV)");
   app.add_option("--reference",
                  settings.Reference,
                  "Image whose grid (origin, spacing, direction) the voxel indices of a .pts `index` file refer to");
@@ -225,22 +275,26 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
       }
       const CoordinateSystem system =
         format == PointFormat::Slicer && systemName != "lps" ? CoordinateSystem::RAS : CoordinateSystem::LPS;
+      if (settings.AntsCsv && !HasExtension(settings.Output, ".csv"))
+      {
+        err << "foldfree transform-points: --ants-csv: the output '" << settings.Output
+            << "' is not a .csv file; ANTs' point CSV needs the extension .csv\n";
+        return ExitUsage;
+      }
       CheckOutputPath(settings.Output, settings.Force, "--output");
       CheckDistinctPaths({ settings.Transform, settings.Points, settings.Reference }, { settings.Output });
-      const std::string unreadable = InputFileProblem(settings.Transform);
-      if (!unreadable.empty())
-      {
-        throw InputError("--transform '" + settings.Transform + "': " + unreadable);
-      }
-
+      const TransformInputKind kind = DetectTransformInputKind(settings.Transform, "--transform");
       CompositeMapFileInfo info;
-      try
+      if (kind == TransformInputKind::CompositeMapJSON)
       {
-        info = ReadCompositeMapInfo(settings.Transform);
-      }
-      catch (const InputError & error)
-      {
-        throw InputError(std::string("--transform ") + error.what());
+        try
+        {
+          info = ReadCompositeMapInfo(settings.Transform);
+        }
+        catch (const InputError & error)
+        {
+          throw InputError(std::string("--transform ") + error.what());
+        }
       }
       ImageGeometry geometry;
       if (!settings.Reference.empty())
@@ -250,17 +304,36 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
       LandmarkSet input;
       try
       {
-        input = ReadLandmarkSet(settings.Points, settings.Reference.empty() ? nullptr : &geometry);
+        input = ReadLandmarkSet(settings.Points,
+                                settings.Reference.empty() ? nullptr : &geometry,
+                                LowerCase(settings.TransformixPointName) == "output" ? TransformixPoint::Output
+                                                                                     : TransformixPoint::Input);
       }
       catch (const InputError & error)
       {
         throw InputError(std::string("--points ") + error.what());
       }
 
-      const MappedPoints mapped = info.Dimension == 2 ? MapPoints<2>(settings, input) : MapPoints<3>(settings, input);
+      const MappedPoints mapped = kind != TransformInputKind::CompositeMapJSON ? MapThroughITK(settings, kind, input)
+                                  : info.Dimension == 2                        ? MapPoints<2>(settings, input)
+                                                                               : MapPoints<3>(settings, input);
       LandmarkSet output;
       output.Points = mapped.Points;
       output.Labels = input.Labels;
+      // ANTs' t column goes through unchanged (antsApplyTransformsToPoints does the same in 2-D and 3-D).
+      const bool csvOutput = HasExtension(settings.Output, ".csv") || HasExtension(settings.Output, ".txt");
+      if (csvOutput && input.Times.size() == input.Points.rows())
+      {
+        output.Times = input.Times;
+      }
+      else if (settings.AntsCsv)
+      {
+        output.Times = Eigen::VectorXd::Zero(input.Points.rows());
+      }
+      const bool labelsLeftOut = output.Times.size() != 0 && !LabelsAreNumbers(output.Labels) &&
+                                 std::any_of(output.Labels.begin(),
+                                             output.Labels.end(),
+                                             [](const std::string & label) { return !label.empty(); });
       // One output: WriteLandmarkSet validates everything first and writes through a temporary file it renames into
       // place, so a failure leaves no file (and its messages name the real path, not a staged one).
       WriteLandmarkSet(settings.Output, output, system);
@@ -269,10 +342,23 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
       {
         out << "foldfree transform-points: " << input.Points.rows() << (input.Points.rows() == 1 ? " point" : " points")
             << " mapped " << (settings.Inverse ? "through the inverse (moving -> fixed)" : "forward (fixed -> moving)")
-            << " by the " << info.Dimension << "-D map '" << settings.Transform << "' (" << mapped.Steps
-            << (mapped.Steps == 1 ? " step" : " steps") << "); max displacement " << std::setprecision(4)
-            << mapped.MaximumDisplacement << " mm; wrote '" << settings.Output << "' ("
-            << (system == CoordinateSystem::RAS ? "RAS" : "LPS") << ")\n";
+            << " by the " << mapped.Description << " '" << settings.Transform << "'"
+            << (mapped.NumericalInverse ? " (inverted per point by Newton's method)" : "") << "; max displacement "
+            << std::setprecision(4) << mapped.MaximumDisplacement << " mm; wrote '" << settings.Output << "' ("
+            << (system == CoordinateSystem::RAS ? "RAS" : "LPS") << (output.Times.size() != 0 ? ", ANTs x,y,z,t" : "")
+            << ")\n";
+      }
+      // Warnings, also with --quiet.
+      if (mapped.PointsOutsideField > 0)
+      {
+        err << "foldfree transform-points: note: " << mapped.PointsOutsideField << " of " << input.Points.rows()
+            << " points of '" << settings.Points
+            << "' lie outside the displacement field's grid, where the displacement is 0 (as in ITK and ANTs)\n";
+      }
+      if (labelsLeftOut)
+      {
+        err << "foldfree transform-points: note: the labels were left out of the ANTs CSV '" << settings.Output
+            << "' (ANTs reads numeric columns only)\n";
       }
       return ExitSuccess;
     });

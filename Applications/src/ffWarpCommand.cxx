@@ -1,6 +1,7 @@
 // foldfree warp: landmark-based foldover-free warping of a volume (or 2-D image) with ITK IO.
 #include "ffWarpCommand.h"
 #include "ffConstraintValidation.h"
+#include "ffTransformFileOutput.h"
 #include "ffWarpSettings.h"
 #include "ffCommand.h"
 #include "ffFileExtension.h"
@@ -257,16 +258,30 @@ RunWarp(const WarpSettings & settings,
       WriteImage(filter->GetJacobianDeterminantImage(), staged.Stage(settings.Jacobian), settings.Jacobian);
     }
   }
+  if (!settings.DisplacementTransform.empty())
+  {
+    WriteDisplacementFieldTransformFile(
+      filter->GetDisplacementField(), staged.Stage(settings.DisplacementTransform), settings.DisplacementTransform);
+  }
   double inverseSeconds = 0.0;
   Eigen::Index inverseFailures = 0;
-  if (!settings.InverseDisplacementField.empty())
+  if (!settings.InverseDisplacementField.empty() || !settings.InverseDisplacementTransform.empty())
   {
     const auto inverseStart = Clock::now();
     const auto inverseField =
       InverseDisplacementField<VDimension>(transform->GetCompositeMap(), moving.GetPointer(), 1e-10, inverseFailures);
     inverseSeconds = SecondsSince(inverseStart);
-    WriteImage(
-      inverseField.GetPointer(), staged.Stage(settings.InverseDisplacementField), settings.InverseDisplacementField);
+    if (!settings.InverseDisplacementField.empty())
+    {
+      WriteImage(
+        inverseField.GetPointer(), staged.Stage(settings.InverseDisplacementField), settings.InverseDisplacementField);
+    }
+    if (!settings.InverseDisplacementTransform.empty())
+    {
+      WriteDisplacementFieldTransformFile(inverseField.GetPointer(),
+                                          staged.Stage(settings.InverseDisplacementTransform),
+                                          settings.InverseDisplacementTransform);
+    }
   }
   nlohmann::json metadata = { { "kernel", options.Kernel.Describe() }, { "fixed_landmarks", fixedSource },
                               { "moving_landmarks", movingSource },    { "landmark_pairs", fixed.size() },
@@ -275,8 +290,16 @@ RunWarp(const WarpSettings & settings,
     nlohmann::json::parse(CertificateSummaryJSON(transform->GetCompositeMap().GetCertificate()));
   if (!settings.Transform.empty())
   {
-    WriteCompositeMap<VDimension>(
-      staged.Stage(settings.Transform), transform->GetCompositeMap(), VersionString(), metadata.dump());
+    if (TransformOutputKind(settings.Transform, "--transform") == TransformFileKind::ITK)
+    {
+      WriteFoldoverFreeTransformFile<VDimension>(
+        transform->GetCompositeMap(), staged.Stage(settings.Transform), settings.Transform);
+    }
+    else
+    {
+      WriteCompositeMap<VDimension>(
+        staged.Stage(settings.Transform), transform->GetCompositeMap(), VersionString(), metadata.dump());
+    }
   }
   const double writeSeconds = SecondsSince(writeStart);
 
@@ -316,7 +339,7 @@ RunWarp(const WarpSettings & settings,
                                        { "halvings", digital.Halvings },
                                        { "unconstrained_steps", digital.UnconstrainedSteps } };
   report["certificate"] = nlohmann::json::parse(CertificateSummaryJSON(filter->GetCertificate()));
-  if (!settings.InverseDisplacementField.empty())
+  if (!settings.InverseDisplacementField.empty() || !settings.InverseDisplacementTransform.empty())
   {
     report["inverse_failures"] = inverseFailures;
   }
@@ -324,7 +347,9 @@ RunWarp(const WarpSettings & settings,
                         { "displacement_field", settings.DisplacementField },
                         { "inverse_displacement_field", settings.InverseDisplacementField },
                         { "jacobian", settings.Jacobian },
-                        { "transform", settings.Transform } };
+                        { "transform", settings.Transform },
+                        { "displacement_transform", settings.DisplacementTransform },
+                        { "inverse_displacement_transform", settings.InverseDisplacementTransform } };
   report["seconds"] = { { "read", readSeconds },
                         { "solve", filter->GetSolveSeconds() },
                         { "resample", filter->GetResampleSeconds() },
@@ -368,12 +393,16 @@ RunWarp(const WarpSettings & settings,
       << CertificateSummaryLine(*filter) << WrittenFieldSummary(settings.DigitalDiffeomorphism, *filter)
       << "time: solve " << std::setprecision(3) << filter->GetSolveSeconds() << " s, resample "
       << filter->GetResampleSeconds() << " s, total " << SecondsSince(start) << " s\n";
-  std::vector<std::pair<std::string, std::string>> written{ { "warped image", settings.Output },
-                                                            { "displacement field", settings.DisplacementField },
-                                                            { "inverse field", settings.InverseDisplacementField },
-                                                            { "Jacobian determinant", settings.Jacobian },
-                                                            { "transform", settings.Transform },
-                                                            { "report", settings.Report } };
+  std::vector<std::pair<std::string, std::string>> written{
+    { "warped image", settings.Output },
+    { "displacement field", settings.DisplacementField },
+    { "inverse field", settings.InverseDisplacementField },
+    { "Jacobian determinant", settings.Jacobian },
+    { "transform", settings.Transform },
+    { "displacement transform", settings.DisplacementTransform },
+    { "inverse displacement transform", settings.InverseDisplacementTransform },
+    { "report", settings.Report }
+  };
   for (const std::string & snapshot : snapshots)
   {
     written.emplace_back("picture", snapshot);
@@ -461,9 +490,22 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
                  settings.Jacobian,
                  "Jacobian determinant det dT/dx at every output voxel (analytic, float); .vdb writes it as a grid "
                  "(of a .vdb warp: at the output's active voxels)");
-  app.add_option("-t,--transform",
-                 settings.Transform,
-                 "Save the map itself (JSON, Documentation/TransformFile.md) for foldfree transform-points");
+  app.add_option(
+    "-t,--transform",
+    settings.Transform,
+    "Save the map itself, exact and resolution-independent: .h5, .tfm or .txt as an ITK transform file "
+    "(itk::FoldoverFreeRBFTransform; read it with itk::TransformFileReader after "
+    "itk::RegisterFoldoverFreeTransforms()), .json as FoldFree's map file (Documentation/TransformFile.md); "
+    "both are read by foldfree transform-points and jacobian");
+  app.add_option("--displacement-transform",
+                 settings.DisplacementTransform,
+                 "The displacement field as an itk::DisplacementFieldTransform (.h5, double): the transform file 3D "
+                 "Slicer and ANTs (antsApplyTransforms -t) load as they are; sampled on the output grid, so exact at "
+                 "the voxel centres and linearly interpolated between them");
+  app.add_option("--inverse-displacement-transform",
+                 settings.InverseDisplacementTransform,
+                 "The inverse field (as --inverse-displacement-field, on the moving image's grid) as an "
+                 "itk::DisplacementFieldTransform .h5: maps moving-space points to fixed space (ANTs' InverseWarp)");
 #ifdef FOLDFREE_HAS_VISUALIZATION
   app.add_option(
     "--snapshots",
@@ -563,6 +605,14 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
       CheckImageOutputFormat(settings.InverseDisplacementField, "--inverse-displacement-field");
       CheckImageOutputFormat(settings.Jacobian, "--jacobian");
       checkOutput(settings.Transform, "--transform");
+      if (!settings.Transform.empty())
+      {
+        TransformOutputKind(settings.Transform, "--transform");
+      }
+      checkOutput(settings.DisplacementTransform, "--displacement-transform");
+      checkOutput(settings.InverseDisplacementTransform, "--inverse-displacement-transform");
+      CheckDisplacementTransformOutput(settings.DisplacementTransform, "--displacement-transform");
+      CheckDisplacementTransformOutput(settings.InverseDisplacementTransform, "--inverse-displacement-transform");
       checkOutput(settings.Report, "--report");
 #ifdef FOLDFREE_HAS_VISUALIZATION
       if (!settings.Snapshots.empty())
@@ -577,6 +627,8 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
           settings.InverseDisplacementField,
           settings.Jacobian,
           settings.Transform,
+          settings.DisplacementTransform,
+          settings.InverseDisplacementTransform,
           settings.Report });
 
       const bool sparse = LowerCaseExtension(settings.Moving) == ".vdb";

@@ -2,8 +2,16 @@
 #include "ffJacobianCommand.h"
 #include "ffCommand.h"
 
+#include "ffCompositeMapJSON.h"
+#include "ffITKTransformInput.h"
+#include "ffImageVoxelCentres.h"
+
 #include "ffCommandRun.h"
 #include "ffTestingHelpers.h"
+
+#include "itkAffineTransform.h"
+#include "itkBSplineTransform.h"
+#include "itkTransformFileWriter.h"
 
 #include "itkImage.h"
 #include "itkImageFileReader.h"
@@ -615,11 +623,218 @@ TEST_F(JacobianCommand, AFullDiskIsAnErrorAndLeavesNoFile)
   EXPECT_TRUE(fs::is_empty(small));
 }
 
+template <typename TImage>
+typename TImage::Pointer
+ReadImage(const std::string & path)
+{
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(path);
+  reader->Update();
+  return reader->GetOutput();
+}
+
+void
+WriteTransformFile(const itk::TransformBaseTemplate<double> * transform, const std::string & path)
+{
+  foldfree::RegisterTransformFileFormats();
+  auto writer = itk::TransformFileWriterTemplate<double>::New();
+  writer->SetInput(transform);
+  writer->SetFileName(path);
+  writer->Update();
+}
+
+/** A scalar reference image on MakeGrid's grid (spacing 0.9 x 1.1 x 1.3, direction diag(-1, -1, 1)). */
+std::string
+WriteReference(const std::string & path, unsigned int size)
+{
+  using ImageType = itk::Image<float, 3>;
+  ImageType::SizeType gridSize;
+  gridSize.Fill(size);
+  auto image = MakeGrid<ImageType>(gridSize);
+  image->FillBuffer(0.0f);
+  Write(image.GetPointer(), path);
+  return path;
+}
+
+TEST_F(JacobianCommand, AffineTransformFileOnAReferenceGridIsAnalytic)
+{
+  const Eigen::Matrix3d a = AffineMatrix();
+  auto affine = itk::AffineTransform<double, 3>::New();
+  itk::AffineTransform<double, 3>::MatrixType matrix;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      matrix(r, c) = a(r, c);
+    }
+  }
+  affine->SetMatrix(matrix);
+  const std::string reference = WriteReference(Path("reference.mha"), 7);
+  for (const char * name : { "affine.tfm", "affine.h5" })
+  {
+    SCOPED_TRACE(name);
+    WriteTransformFile(affine, Path(name));
+    const std::string report = Path(std::string(name) + ".json");
+    const std::string detJ = Path(std::string(name) + ".detj.mha");
+    const CommandRun run = RunJacobian(
+      { "--field", Path(name), "--reference", reference, "--jacobian", detJ, "--report", report, "--quiet" });
+    ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+    EXPECT_NE(run.Out.find("ITK transform file (AffineTransform_double_3_3) sampled on the grid of"), std::string::npos)
+      << run.Out;
+    EXPECT_NE(run.Out.find("det J (analytic"), std::string::npos) << run.Out;
+    const nlohmann::json json = ReadJson(report);
+    EXPECT_EQ(json.at("input_kind").get<std::string>(), "ITK transform file");
+    EXPECT_EQ(json.at("jacobian_image").get<std::string>(), "analytic");
+    EXPECT_EQ(json.at("voxels").get<int>(), 343);
+    // det J = det A everywhere, analytically and by central differences of the sampled field.
+    EXPECT_NEAR(json.at("analytic_det_j").at("min").get<double>(), a.determinant(), 1e-12);
+    EXPECT_NEAR(json.at("analytic_det_j").at("max").get<double>(), a.determinant(), 1e-12);
+    EXPECT_EQ(json.at("analytic_det_j").at("folded_voxels").get<int>(), 0);
+    EXPECT_NEAR(json.at("analytic_det_j").at("sd_log_j").get<double>(), 0.0, 1e-7);
+    EXPECT_NEAR(json.at("min_det_j").get<double>(), a.determinant(), 1e-9);
+    EXPECT_NEAR(json.at("max_det_j").get<double>(), a.determinant(), 1e-9);
+    // On the reference's grid.
+    EXPECT_NEAR(json.at("direction")[0][0].get<double>(), -1.0, 1e-12);
+    const auto image = ReadImage<itk::Image<float, 3>>(detJ);
+    EXPECT_EQ(image->GetLargestPossibleRegion().GetSize()[2], 7u);
+    EXPECT_NEAR(image->GetSpacing()[1], 1.1, 1e-6);
+    for (itk::ImageRegionConstIterator<itk::Image<float, 3>> it(image, image->GetLargestPossibleRegion());
+         !it.IsAtEnd();
+         ++it)
+    {
+      ASSERT_NEAR(it.Get(), a.determinant(), 1e-6);
+    }
+  }
+}
+
+TEST_F(JacobianCommand, JsonMapOnAReferenceGridHasTheMapsOwnDeterminants)
+{
+  // One Wendland step with a large weight: det J varies over the grid (checked below).
+  foldfree::RBFInterpolant<3> step;
+  foldfree::RadialKernel kernel;
+  kernel.Type = foldfree::KernelType::Wendland;
+  kernel.Parameter = 6.0;
+  foldfree::PointMatrix<3> centres(1, 3);
+  centres << 1.0, 0.5, -3.5; // inside the reference grid
+  foldfree::PointMatrix<3> weights(1, 3);
+  weights << 1.5, -0.5, 0.25;
+  step.SetCoefficients(kernel, centres, weights, 0.05 * Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.5, 0, 0));
+  foldfree::CompositeMap<3> map;
+  map.AppendStep(step, 0.5);
+  const std::string transform = Path("T.json");
+  foldfree::WriteCompositeMap<3>(transform, map, "test");
+  const std::string reference = WriteReference(Path("reference.nii.gz"), 8);
+  const std::string detJ = Path("detj.mha");
+  const std::string report = Path("report.json");
+  const CommandRun run =
+    RunJacobian({ "-i", transform, "--reference", reference, "-j", detJ, "-r", report, "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+
+  // The independent numbers: the map's own det J at the reference's voxel centres.
+  auto grid = ReadImage<itk::Image<float, 3>>(reference);
+  const foldfree::PointMatrix<3> points = foldfree::ImageVoxelCentres<3>(grid.GetPointer());
+  const Eigen::VectorXd expected = map.JacobianDeterminants(points);
+  EXPECT_GT(expected.maxCoeff() - expected.minCoeff(), 0.01);
+  const nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json.at("input_kind").get<std::string>(), "FoldFree JSON map");
+  EXPECT_NEAR(json.at("analytic_det_j").at("min").get<double>(), expected.minCoeff(), 1e-12);
+  EXPECT_NEAR(json.at("analytic_det_j").at("max").get<double>(), expected.maxCoeff(), 1e-12);
+  const auto image = ReadImage<itk::Image<float, 3>>(detJ);
+  Eigen::Index row = 0;
+  for (itk::ImageRegionConstIterator<itk::Image<float, 3>> it(image, image->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it, ++row)
+  {
+    ASSERT_NEAR(it.Get(), expected[row], 1e-6) << "voxel " << row;
+  }
+}
+
+TEST_F(JacobianCommand, BSplineFileTakesTheFieldRoute)
+{
+  // ITK 5.2's BSplineTransform has no ComputeJacobianWithRespectToPosition: central differences of the field.
+  auto bspline = itk::BSplineTransform<double, 3, 3>::New();
+  itk::BSplineTransform<double, 3, 3>::PhysicalDimensionsType extent;
+  extent.Fill(20.0);
+  bspline->SetTransformDomainPhysicalDimensions(extent);
+  itk::BSplineTransform<double, 3, 3>::OriginType origin;
+  origin[0] = -10.0;
+  origin[1] = -8.0;
+  origin[2] = -22.0;
+  bspline->SetTransformDomainOrigin(origin);
+  bspline->SetIdentity();
+  WriteTransformFile(bspline, Path("bspline.h5"));
+  const std::string report = Path("report.json");
+  const CommandRun run = RunJacobian({ "--field",
+                                       Path("bspline.h5"),
+                                       "--reference",
+                                       WriteReference(Path("reference.mha"), 6),
+                                       "--report",
+                                       report,
+                                       "-q" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  EXPECT_EQ(run.Out.find("det J (analytic"), std::string::npos) << run.Out;
+  const nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json.at("jacobian_image").get<std::string>(), "central differences");
+  EXPECT_TRUE(json.at("analytic_det_j").is_null());
+  EXPECT_NEAR(json.at("min_det_j").get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(json.at("max_det_j").get<double>(), 1.0, 1e-12);
+}
+
+TEST_F(JacobianCommand, FieldWithAReferenceIsResampledOntoIt)
+{
+  const Eigen::Matrix3d a = AffineMatrix();
+  Write(AffineField<double, 3>(a, Eigen::Vector3d(1.5, -2.0, 0.5), 12).GetPointer(), Path("affine.mha"));
+  const std::string report = Path("report.json");
+  // The reference's 5^3 voxels lie inside the field's 12^3: linear interpolation of an affine field is exact there.
+  const CommandRun run = RunJacobian({ "--field",
+                                       Path("affine.mha"),
+                                       "--reference",
+                                       WriteReference(Path("reference.mha"), 5),
+                                       "--report",
+                                       report,
+                                       "-q" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  const nlohmann::json json = ReadJson(report);
+  EXPECT_EQ(json.at("voxels").get<int>(), 125);
+  EXPECT_EQ(json.at("input_kind").get<std::string>(), "displacement field");
+  EXPECT_NEAR(json.at("min_det_j").get<double>(), a.determinant(), 1e-9);
+  EXPECT_NEAR(json.at("max_det_j").get<double>(), a.determinant(), 1e-9);
+}
+
+TEST_F(JacobianCommand, TransformWithoutAReferenceIsAUsageErrorNamingTheOption)
+{
+  auto affine = itk::AffineTransform<double, 3>::New();
+  WriteTransformFile(affine, Path("affine.tfm"));
+  foldfree::WriteCompositeMap<3>(Path("T.json"), foldfree::CompositeMap<3>(), "test");
+  const auto before = Files();
+  for (const char * name : { "affine.tfm", "T.json" })
+  {
+    const CommandRun run = RunJacobian({ "--field", Path(name), "--report", Path("report.json") });
+    EXPECT_EQ(run.Code, foldfree::ExitUsage) << run.Out << run.Err;
+    EXPECT_NE(run.Err.find("--reference"), std::string::npos) << run.Err;
+    EXPECT_NE(run.Err.find(Path(name)), std::string::npos) << run.Err;
+  }
+  EXPECT_EQ(Files(), before);
+  // A 2-D reference for a 3-D transform, and a damaged transform file, name the file.
+  using PlaneType = itk::Image<float, 2>;
+  auto plane = MakeGrid<PlaneType>({ { 4, 4 } });
+  plane->FillBuffer(0.0f);
+  Write(plane.GetPointer(), Path("plane.mha"));
+  CommandRun run = RunJacobian({ "--field", Path("affine.tfm"), "--reference", Path("plane.mha") });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_NE(run.Err.find("affine.tfm"), std::string::npos) << run.Err;
+  EXPECT_NE(run.Err.find("2-D"), std::string::npos) << run.Err;
+  std::ofstream(Path("damaged.h5")) << "\x89HDF\r\n\x1a\n not really";
+  run = RunJacobian({ "--field", Path("damaged.h5"), "--reference", WriteReference(Path("reference.mha"), 3) });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_EQ(run.Err.rfind("foldfree jacobian: --field '" + Path("damaged.h5") + "'", 0), 0u) << run.Err;
+}
+
 TEST(JacobianCommandHelp, ExplainsEveryOptionAndTheConvention)
 {
   const CommandRun run = RunJacobian({ "--help" });
   EXPECT_EQ(run.Code, foldfree::ExitSuccess);
-  for (const char * option : { "--field", "--jacobian", "--digital-image", "--mask", "--report", "--force", "--quiet" })
+  for (const char * option :
+       { "--field", "--reference", "--jacobian", "--digital-image", "--mask", "--report", "--force", "--quiet" })
   {
     EXPECT_NE(run.Out.find(option), std::string::npos) << option << " missing from\n" << run.Out;
   }

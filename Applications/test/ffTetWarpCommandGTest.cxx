@@ -476,19 +476,156 @@ TEST_F(TetWarpBadInput, SelfIntersectingSurfaceIsRefused)
 
 TEST_F(TetWarpBadInput, LandmarkCountMismatch)
 {
-  WriteText(m_Directory / "source.csv", "x,y,z\n0,0,0\n10,0,0\n0,10,0\n0,0,10\n");
-  WriteText(m_Directory / "target.csv", "x,y,z\n0,0,0\n10,0,0\n0,10,0\n");
+  WriteText(m_Directory / "fixed.csv", "x,y,z\n0,0,0\n10,0,0\n0,10,0\n0,0,10\n");
+  WriteText(m_Directory / "moving.csv", "x,y,z\n0,0,0\n10,0,0\n0,10,0\n");
   const CommandRun run = RunTetWarp({ "--mesh",
                                       Path("cube.off"),
-                                      "--source-landmarks",
-                                      Path("source.csv"),
-                                      "--target-landmarks",
-                                      Path("target.csv"),
+                                      "--fixed-landmarks",
+                                      Path("fixed.csv"),
+                                      "--moving-landmarks",
+                                      Path("moving.csv"),
                                       "--output",
                                       Path("out.vtu") });
   EXPECT_EQ(run.Code, foldfree::ExitFailure);
-  EXPECT_NE(run.Err.find("target.csv"), std::string::npos) << run.Err;
+  EXPECT_NE(run.Err.find("moving.csv"), std::string::npos) << run.Err;
+  EXPECT_EQ(run.Err.find("deprecated"), std::string::npos) << run.Err;
   EXPECT_FALSE(fs::exists(Path("out.vtu")));
+}
+
+// ITK's Fixed/Moving vocabulary (issue 18): --fixed-landmarks are where mesh points are, --moving-landmarks where they
+// go, exactly as the fixed_* and moving_* columns of a pair CSV.
+class TetWarpLandmarkFiles : public TetWarpBadInput
+{
+protected:
+  void
+  SetUp() override
+  {
+    TetWarpBadInput::SetUp();
+    // CubeLandmarksCSV() as two point files: the corners held, (5, 5, 5) moved to (6, 5.5, 5).
+    const std::string corners = "x,y,z\n0,0,0\n10,0,0\n0,10,0\n0,0,10\n";
+    WriteText(m_Directory / "fixed.csv", corners + "5,5,5\n");
+    WriteText(m_Directory / "moving.csv", corners + "6,5.5,5\n");
+  }
+  /** --mesh cube.off `landmarkArgs` --output `output` -q. */
+  CommandRun
+  Run(const std::vector<std::string> & landmarkArgs, const std::string & output, std::vector<std::string> extra = {})
+  {
+    std::vector<std::string> args{ "--mesh", Path("cube.off") };
+    args.insert(args.end(), landmarkArgs.begin(), landmarkArgs.end());
+    args.insert(args.end(), { "--output", Path(output), "-q" });
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunTetWarp(args);
+  }
+  /** max |a - b| over the vertices of two meshes of the same tetrahedralization. */
+  double
+  LargestVertexDifference(const std::string & a, const std::string & b) const
+  {
+    const foldfree::TetrahedralMesh first = foldfree::ReadTetrahedralMesh(Path(a));
+    const foldfree::TetrahedralMesh second = foldfree::ReadTetrahedralMesh(Path(b));
+    EXPECT_EQ(first.Vertices.rows(), second.Vertices.rows());
+    if (first.Vertices.rows() != second.Vertices.rows())
+    {
+      return INFINITY;
+    }
+    return (first.Vertices - second.Vertices).cwiseAbs().maxCoeff();
+  }
+};
+
+TEST_F(TetWarpLandmarkFiles, FixedAndMovingLandmarksMapAsThePairColumnsDo)
+{
+  const CommandRun pairs = Run({ "--landmarks", Path("pairs.csv") }, "pairs.vtu");
+  ASSERT_EQ(pairs.Code, 0) << pairs.Err;
+  const CommandRun files = Run({ "--fixed-landmarks", Path("fixed.csv"), "--moving-landmarks", Path("moving.csv") },
+                               "files.vtu",
+                               { "--report", Path("report.json") });
+  ASSERT_EQ(files.Code, 0) << files.Err;
+  EXPECT_EQ(files.Err.find("deprecated"), std::string::npos) << files.Err;
+  // Same landmarks, same direction (a swap would move (6, 5.5, 5) back to (5, 5, 5) instead).
+  EXPECT_LE(LargestVertexDifference("pairs.vtu", "files.vtu"), 1e-12);
+  const nlohmann::json report = ReadJSON(m_Directory / "report.json");
+  EXPECT_EQ(report["input"]["landmarks"], nlohmann::json({ Path("fixed.csv"), Path("moving.csv") })) << report.dump();
+  EXPECT_EQ(report["landmarks"], 5);
+}
+
+// The spellings before 0.2 still work for one release, each with one line on stderr naming its replacement.
+TEST_F(TetWarpLandmarkFiles, DeprecatedSourceAndTargetOptionsStillWorkAndSaySo)
+{
+  ASSERT_EQ(Run({ "--fixed-landmarks", Path("fixed.csv"), "--moving-landmarks", Path("moving.csv") }, "new.vtu").Code,
+            0);
+  const CommandRun old = Run({ "--source-landmarks", Path("fixed.csv"), "--target-landmarks", Path("moving.csv") },
+                             "old.vtu",
+                             { "--pair-by-order" });
+  ASSERT_EQ(old.Code, 0) << old.Err;
+  EXPECT_NE(old.Err.find("foldfree tetwarp: --source-landmarks is deprecated, use --fixed-landmarks (it will be "
+                         "removed after 0.2)\n"),
+            std::string::npos)
+    << old.Err;
+  EXPECT_NE(old.Err.find("foldfree tetwarp: --target-landmarks is deprecated, use --moving-landmarks (it will be "
+                         "removed after 0.2)\n"),
+            std::string::npos)
+    << old.Err;
+  EXPECT_LE(LargestVertexDifference("new.vtu", "old.vtu"), 1e-12);
+
+  // One old spelling with one new one is fine too: only the old one is named.
+  const CommandRun mixed =
+    Run({ "--fixed-landmarks", Path("fixed.csv"), "--target-landmarks", Path("moving.csv") }, "mixed.vtu");
+  ASSERT_EQ(mixed.Code, 0) << mixed.Err;
+  EXPECT_NE(mixed.Err.find("--target-landmarks is deprecated, use --moving-landmarks"), std::string::npos) << mixed.Err;
+  EXPECT_EQ(mixed.Err.find("--source-landmarks"), std::string::npos) << mixed.Err;
+  EXPECT_LE(LargestVertexDifference("new.vtu", "mixed.vtu"), 1e-12);
+}
+
+TEST_F(TetWarpLandmarkFiles, BothSpellingsOfOneOptionAreAUsageError)
+{
+  const std::vector<std::string> keep{ "cube.off", "pairs.csv", "fixed.csv", "moving.csv" };
+  CommandRun run = Run({ "--fixed-landmarks",
+                         Path("fixed.csv"),
+                         "--source-landmarks",
+                         Path("fixed.csv"),
+                         "--moving-landmarks",
+                         Path("moving.csv") },
+                       "out.vtu");
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+  EXPECT_NE(run.Err.find("--source-landmarks is the deprecated spelling of --fixed-landmarks; give only "
+                         "--fixed-landmarks"),
+            std::string::npos)
+    << run.Err;
+  EXPECT_TRUE(NoEntries(m_Directory, keep));
+  run = Run({ "--fixed-landmarks",
+              Path("fixed.csv"),
+              "--moving-landmarks",
+              Path("moving.csv"),
+              "--target-landmarks",
+              Path("moving.csv") },
+            "out.vtu");
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+  EXPECT_NE(run.Err.find("--target-landmarks is the deprecated spelling of --moving-landmarks; give only "
+                         "--moving-landmarks"),
+            std::string::npos)
+    << run.Err;
+  EXPECT_TRUE(NoEntries(m_Directory, keep));
+}
+
+TEST_F(TetWarpLandmarkFiles, HalfAPairOfFilesIsAUsageError)
+{
+  // Whichever spelling gives the half, the message names the current options.
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+    { { "--fixed-landmarks", Path("fixed.csv") }, "--fixed-landmarks requires --moving-landmarks" },
+    { { "--source-landmarks", Path("fixed.csv") }, "--fixed-landmarks requires --moving-landmarks" },
+    { { "--moving-landmarks", Path("moving.csv") }, "--moving-landmarks requires --fixed-landmarks" },
+    { { "--target-landmarks", Path("moving.csv") }, "--moving-landmarks requires --fixed-landmarks" },
+    { { "--landmarks", Path("pairs.csv"), "--fixed-landmarks", Path("fixed.csv") }, "--fixed-landmarks" },
+    { { "--landmarks", Path("pairs.csv"), "--target-landmarks", Path("moving.csv") },
+      "--landmarks excludes --target-landmarks" },
+    { { "--landmarks", Path("pairs.csv"), "--pair-by-order" }, "--pair-by-order requires --fixed-landmarks" }
+  };
+  for (const auto & [landmarks, expected] : cases)
+  {
+    const CommandRun run = Run(landmarks, "out.vtu");
+    EXPECT_EQ(run.Code, foldfree::ExitUsage) << expected << ": " << run.Err;
+    EXPECT_NE(run.Err.find(expected), std::string::npos) << run.Err;
+  }
+  EXPECT_TRUE(NoEntries(m_Directory, { "cube.off", "pairs.csv", "fixed.csv", "moving.csv" }));
 }
 
 TEST_F(TetWarpBadInput, CoincidentLandmarks)
@@ -576,8 +713,8 @@ TEST_F(TetWarpBadInput, UsageErrorsAndHelp)
                                "--smooth",
                                "--mesh-coordinates",
                                "--landmarks",
-                               "--source-landmarks",
-                               "--target-landmarks",
+                               "--fixed-landmarks",
+                               "--moving-landmarks",
                                "--output",
                                "--surfaces",
                                "--tetrahedralization",
@@ -599,6 +736,9 @@ TEST_F(TetWarpBadInput, UsageErrorsAndHelp)
   {
     EXPECT_NE(help.Out.find(option), std::string::npos) << option;
   }
+  // The spellings before 0.2 are accepted for one release, but no longer offered.
+  EXPECT_EQ(help.Out.find("--source-landmarks"), std::string::npos) << help.Out;
+  EXPECT_EQ(help.Out.find("--target-landmarks"), std::string::npos) << help.Out;
   EXPECT_TRUE(NoEntries(m_Directory, { "cube.off", "pairs.csv" }));
 }
 

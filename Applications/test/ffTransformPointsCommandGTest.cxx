@@ -3,12 +3,21 @@
 #include "ffCompositeMapJSON.h"
 #include "ffFoldoverFreeDeformation.h"
 #include "ffLandmarkFileIO.h"
+#include "ffITKTransformInput.h"
 
 #include "ffCommandRun.h"
 #include "ffTestingHelpers.h"
 
+#include "itkAffineTransform.h"
+#include "itkCompositeTransform.h"
+#include "itkDisplacementFieldTransform.h"
 #include "itkImage.h"
 #include "itkImageFileWriter.h"
+#include "itkFoldoverFreeRBFTransform.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkTransformFileWriter.h"
+
+#include <Eigen/LU>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -548,6 +557,381 @@ TEST(TransformPointsCommandHelp, ExplainsEveryOptionAndTheDirection)
   }
   EXPECT_NE(run.Out.find("fixed-space (output-grid) points to moving-space points"), std::string::npos) << run.Out;
   EXPECT_NE(run.Out.find("--inverse maps moving-space points back to fixed space"), std::string::npos) << run.Out;
+}
+
+/** A known affine map T(x) = A x + b (det A = 1.1 * 0.9 * 1.2 with a rotation about z), as ITK writes it. */
+Eigen::Matrix3d
+KnownMatrix()
+{
+  const double angle = 0.3;
+  Eigen::Matrix3d rotation;
+  rotation << std::cos(angle), -std::sin(angle), 0, std::sin(angle), std::cos(angle), 0, 0, 0, 1;
+  return rotation * Eigen::Vector3d(1.1, 0.9, 1.2).asDiagonal();
+}
+
+const Eigen::Vector3d KnownTranslation(4.0, -2.5, 1.25);
+
+itk::AffineTransform<double, 3>::Pointer
+KnownAffine()
+{
+  auto affine = itk::AffineTransform<double, 3>::New();
+  itk::AffineTransform<double, 3>::MatrixType matrix;
+  itk::AffineTransform<double, 3>::OutputVectorType translation;
+  const Eigen::Matrix3d a = KnownMatrix();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      matrix(r, c) = a(r, c);
+    }
+    translation[r] = KnownTranslation[r];
+  }
+  affine->SetMatrix(matrix);
+  affine->SetTranslation(translation);
+  return affine;
+}
+
+void
+WriteTransform(const itk::TransformBaseTemplate<double> * transform, const std::string & path)
+{
+  foldfree::RegisterTransformFileFormats();
+  auto writer = itk::TransformFileWriterTemplate<double>::New();
+  writer->SetInput(transform);
+  writer->SetFileName(path);
+  writer->Update();
+}
+
+using FieldType = itk::Image<itk::Vector<double, 3>, 3>;
+
+/** The linear displacement u(x) = B x + c, so that T(x) = (I + B) x + c exactly under linear interpolation inside
+ * the grid: 11 x 12 x 13 voxels, spacing 2 x 1.5 x 1, origin (-10, -8, -6), direction diag(-1, -1, 1) (Colin27's). */
+const Eigen::Matrix3d FieldGradient =
+  (Eigen::Matrix3d() << 0.05, -0.02, 0.01, 0.03, 0.04, -0.01, 0.0, 0.02, -0.03).finished();
+const Eigen::Vector3d FieldOffset(0.5, -1.0, 0.75);
+
+FieldType::Pointer
+LinearField()
+{
+  auto field = FieldType::New();
+  FieldType::RegionType region;
+  region.SetSize({ { 11, 12, 13 } });
+  field->SetRegions(region);
+  const double origin[3] = { 10.0, 8.0, -6.0 };
+  const double spacing[3] = { 2.0, 1.5, 1.0 };
+  field->SetOrigin(origin);
+  field->SetSpacing(spacing);
+  FieldType::DirectionType direction;
+  direction.SetIdentity();
+  direction(0, 0) = -1.0;
+  direction(1, 1) = -1.0;
+  field->SetDirection(direction);
+  field->Allocate();
+  for (itk::ImageRegionIteratorWithIndex<FieldType> it(field, region); !it.IsAtEnd(); ++it)
+  {
+    FieldType::PointType x;
+    field->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    const Eigen::Vector3d u = FieldGradient * Eigen::Vector3d(x[0], x[1], x[2]) + FieldOffset;
+    it.Set(FieldType::PixelType(u.data()));
+  }
+  return field;
+}
+
+/** Points inside LinearField()'s grid (x in [-10, 10], y in [-8.5, 8], z in [-6, 6]). */
+foldfree::LandmarkSet
+FieldPoints()
+{
+  foldfree::LandmarkSet set;
+  set.Points.resize(3, 3);
+  set.Points << 1.25, -2.5, 3.75, -7.5, 5.0, -4.0, 0.1, 0.2, 0.3;
+  set.Labels = { "a", "b", "c" };
+  return set;
+}
+
+TEST_F(TransformPointsCommand, MapsPointsThroughITKAffineFilesOfEveryFormatAndBack)
+{
+  const foldfree::LandmarkSet input = TestPoints();
+  const std::string in = (m_Directory / "in.csv").string();
+  foldfree::WriteLandmarkSet(in, input);
+  const Eigen::Matrix3d a = KnownMatrix();
+  for (const char * name : { "affine.tfm", "affine.txt", "affine.h5", "0GenericAffine.mat" })
+  {
+    const std::string transform = (m_Directory / name).string();
+    WriteTransform(KnownAffine(), transform);
+    const std::string out = (m_Directory / (std::string(name) + ".csv")).string();
+    CommandRun run = RunTransformPoints({ "-t", transform, "-p", in, "-o", out });
+    ASSERT_EQ(run.Code, foldfree::ExitSuccess) << name << run.Err;
+    EXPECT_NE(run.Out.find("3-D AffineTransform_double_3_3"), std::string::npos) << run.Out;
+    const foldfree::LandmarkSet mapped = foldfree::ReadLandmarkSet(out);
+    ASSERT_EQ(mapped.Points.rows(), input.Points.rows());
+    for (Eigen::Index r = 0; r < input.Points.rows(); ++r)
+    {
+      // T(x) = A x + b with ITK's centre 0.
+      const Eigen::Vector3d expected = a * input.Points.row(r).transpose() + KnownTranslation;
+      EXPECT_LT((mapped.Points.row(r).transpose() - expected).norm(), 1e-9) << name << " point " << r;
+    }
+    EXPECT_EQ(mapped.Labels, input.Labels);
+
+    // ITK's own inverse of an affine: x = A^-1 (y - b), no iteration.
+    const std::string back = (m_Directory / (std::string(name) + ".back.csv")).string();
+    run = RunTransformPoints({ "-t", transform, "-p", out, "-o", back, "--inverse" });
+    ASSERT_EQ(run.Code, foldfree::ExitSuccess) << name << run.Err;
+    EXPECT_EQ(run.Out.find("Newton"), std::string::npos) << run.Out;
+    const foldfree::LandmarkSet returned = foldfree::ReadLandmarkSet(back);
+    EXPECT_LT((returned.Points - input.Points).cwiseAbs().maxCoeff(), 1e-9) << name;
+  }
+}
+
+TEST_F(TransformPointsCommand, MapsPointsThroughDisplacementFieldImagesAndInvertsThemByNewton)
+{
+  const foldfree::LandmarkSet input = FieldPoints();
+  const std::string in = (m_Directory / "in.csv").string();
+  foldfree::WriteLandmarkSet(in, input);
+  const Eigen::Matrix3d jacobian = Eigen::Matrix3d::Identity() + FieldGradient;
+  // ITK writes a vector image to NIfTI as ANTs does (5-D, intent vector); MetaImage and NRRD as vector images.
+  for (const char * name : { "warp.nii.gz", "warp.nii", "warp.mha", "warp.nrrd" })
+  {
+    const std::string field = (m_Directory / name).string();
+    auto writer = itk::ImageFileWriter<FieldType>::New();
+    writer->SetInput(LinearField());
+    writer->SetFileName(field);
+    writer->Update();
+    const std::string out = (m_Directory / (std::string(name) + ".csv")).string();
+    CommandRun run = RunTransformPoints({ "-t", field, "-p", in, "-o", out });
+    ASSERT_EQ(run.Code, foldfree::ExitSuccess) << name << run.Err;
+    EXPECT_NE(run.Out.find("3-D displacement field 11 x 12 x 13"), std::string::npos) << run.Out;
+    EXPECT_EQ(run.Err.find("outside"), std::string::npos) << run.Err;
+    const foldfree::LandmarkSet mapped = foldfree::ReadLandmarkSet(out);
+    for (Eigen::Index r = 0; r < input.Points.rows(); ++r)
+    {
+      // Linear interpolation reproduces a linear field exactly: T(x) = (I + B) x + c.
+      const Eigen::Vector3d expected = jacobian * input.Points.row(r).transpose() + FieldOffset;
+      EXPECT_LT((mapped.Points.row(r).transpose() - expected).norm(), 1e-9) << name << " point " << r;
+    }
+
+    // The inverse, by Newton per point: x = (I + B)^-1 (y - c).
+    const std::string back = (m_Directory / (std::string(name) + ".back.csv")).string();
+    run = RunTransformPoints({ "-t", field, "-p", out, "-o", back, "--inverse" });
+    ASSERT_EQ(run.Code, foldfree::ExitSuccess) << name << run.Err;
+    EXPECT_NE(run.Out.find("inverted per point by Newton's method"), std::string::npos) << run.Out;
+    const foldfree::LandmarkSet returned = foldfree::ReadLandmarkSet(back);
+    EXPECT_LT((returned.Points - input.Points).cwiseAbs().maxCoeff(), 1e-9) << name;
+  }
+}
+
+TEST_F(TransformPointsCommand, PointsOutsideTheFieldStayAndAreReported)
+{
+  const std::string field = (m_Directory / "warp.mha").string();
+  auto writer = itk::ImageFileWriter<FieldType>::New();
+  writer->SetInput(LinearField());
+  writer->SetFileName(field);
+  writer->Update();
+  const std::string in = (m_Directory / "in.csv").string();
+  WriteFile(in, "x,y,z\n0,0,0\n100,0,0\n");
+  const std::string out = (m_Directory / "out.csv").string();
+  const CommandRun run = RunTransformPoints({ "-t", field, "-p", in, "-o", out, "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  EXPECT_NE(run.Err.find("note: 1 of 2 points"), std::string::npos) << run.Err;
+  const foldfree::LandmarkSet mapped = foldfree::ReadLandmarkSet(out);
+  EXPECT_LT((mapped.Points.row(0).transpose() - FieldOffset).norm(), 1e-9);
+  // ITK's (and ANTs') DisplacementFieldTransform: no displacement outside the grid.
+  EXPECT_EQ(mapped.Points.row(1), Eigen::RowVector3d(100, 0, 0));
+}
+
+TEST_F(TransformPointsCommand, CompositeH5AppliesItsPartsInITKOrder)
+{
+  // CompositeTransform applies the last added transform first: T(x) = affine(field(x)).
+  auto composite = itk::CompositeTransform<double, 3>::New();
+  composite->AddTransform(KnownAffine());
+  auto fieldTransform = itk::DisplacementFieldTransform<double, 3>::New();
+  fieldTransform->SetDisplacementField(LinearField());
+  composite->AddTransform(fieldTransform);
+  const std::string transform = (m_Directory / "Composite.h5").string();
+  WriteTransform(composite, transform);
+
+  const foldfree::LandmarkSet input = FieldPoints();
+  const std::string in = (m_Directory / "in.csv").string();
+  const std::string out = (m_Directory / "out.csv").string();
+  const std::string back = (m_Directory / "back.csv").string();
+  foldfree::WriteLandmarkSet(in, input);
+  CommandRun run = RunTransformPoints({ "-t", transform, "-p", in, "-o", out });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  EXPECT_NE(run.Out.find("CompositeTransform_double_3_3 of 2"), std::string::npos) << run.Out;
+  const foldfree::LandmarkSet mapped = foldfree::ReadLandmarkSet(out);
+  const Eigen::Matrix3d a = KnownMatrix();
+  for (Eigen::Index r = 0; r < input.Points.rows(); ++r)
+  {
+    const Eigen::Vector3d x = input.Points.row(r).transpose();
+    const Eigen::Vector3d expected =
+      a * ((Eigen::Matrix3d::Identity() + FieldGradient) * x + FieldOffset) + KnownTranslation;
+    EXPECT_LT((mapped.Points.row(r).transpose() - expected).norm(), 1e-9) << "point " << r;
+  }
+  // No closed-form inverse (the field has none): Newton on the composite.
+  run = RunTransformPoints({ "-t", transform, "-p", out, "-o", back, "--inverse" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  EXPECT_NE(run.Out.find("Newton"), std::string::npos) << run.Out;
+  EXPECT_LT((foldfree::ReadLandmarkSet(back).Points - input.Points).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST_F(TransformPointsCommand, FoldedFieldInverseThatDoesNotConvergeNamesThePoints)
+{
+  // u(x) = (-x, 0, 0) on the grid: T collapses the grid onto the plane x = 0 (and is the identity outside the grid,
+  // beyond |x| = 11), so a point with 0 < |y_x| < 11 has no preimage at all.
+  auto field = LinearField();
+  for (itk::ImageRegionIteratorWithIndex<FieldType> it(field, field->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    FieldType::PointType x;
+    field->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    it.Set(FieldType::PixelType(Eigen::Vector3d(-x[0], 0.0, 0.0).data()));
+  }
+  const std::string transform = (m_Directory / "collapse.nrrd").string();
+  auto writer = itk::ImageFileWriter<FieldType>::New();
+  writer->SetInput(field);
+  writer->SetFileName(transform);
+  writer->Update();
+  const std::string in = (m_Directory / "in.csv").string();
+  WriteFile(in, "x,y,z\n0,1,2\n3,1,2\n-4,0,0\n");
+  const std::string out = (m_Directory / "out.csv").string();
+  const CommandRun run = RunTransformPoints({ "-t", transform, "-p", in, "-o", out, "--inverse" });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out;
+  // Point 1 has x = 0, whose preimages are all of the plane; points 2 and 3 have none.
+  EXPECT_NE(run.Err.find("2 of 3 points"), std::string::npos) << run.Err;
+  EXPECT_NE(run.Err.find("points 2, 3"), std::string::npos) << run.Err;
+  EXPECT_NE(run.Err.find(in), std::string::npos) << run.Err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(TransformPointsCommand, ReadsTransformixOutputPointsInputOrOutput)
+{
+  const std::string transform = (m_Directory / "affine.tfm").string();
+  WriteTransform(KnownAffine(), transform);
+  const std::string in = (m_Directory / "outputpoints.txt").string();
+  WriteFile(in,
+            "Point\t0\t; InputIndex = [ 1 2 3 ]\t; InputPoint = [ 1.5 -2.25 3 ]\t; OutputIndexFixed = [ 2 2 4 ]\t; "
+            "OutputPoint = [ 2 -1.75 4.125 ]\t; Deformation = [ 0.5 0.5 1.125 ]\n");
+  const Eigen::Matrix3d a = KnownMatrix();
+  for (const char * which : { "input", "output" })
+  {
+    const std::string out = (m_Directory / (std::string(which) + ".csv")).string();
+    const CommandRun run = RunTransformPoints({ "-t", transform, "-p", in, "-o", out, "--transformix-point", which });
+    ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+    const Eigen::Vector3d x =
+      std::string(which) == "input" ? Eigen::Vector3d(1.5, -2.25, 3) : Eigen::Vector3d(2, -1.75, 4.125);
+    EXPECT_LT((foldfree::ReadLandmarkSet(out).Points.row(0).transpose() - (a * x + KnownTranslation)).norm(), 1e-9)
+      << which;
+  }
+}
+
+TEST_F(TransformPointsCommand, WritesAntsCsvWithTheTColumn)
+{
+  const std::string transform = (m_Directory / "affine.tfm").string();
+  WriteTransform(KnownAffine(), transform);
+  const Eigen::Matrix3d a = KnownMatrix();
+  // An ANTs CSV in: the layout and t go through.
+  const std::string in = (m_Directory / "ants.csv").string();
+  WriteFile(in, "x,y,z,t,label\n1,2,3,0,7\n-4,5,-6,1.5,8\n");
+  const std::string out = (m_Directory / "out.csv").string();
+  CommandRun run = RunTransformPoints({ "-t", transform, "-p", in, "-o", out });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  const std::string text = foldfree::testing::ReadText(out);
+  EXPECT_EQ(text.rfind("x,y,z,t,label\n", 0), 0u) << text;
+  const foldfree::LandmarkSet mapped = foldfree::ReadLandmarkSet(out);
+  EXPECT_LT((mapped.Points.row(1).transpose() - (a * Eigen::Vector3d(-4, 5, -6) + KnownTranslation)).norm(), 1e-9);
+  EXPECT_EQ(mapped.Times, (Eigen::VectorXd(2) << 0.0, 1.5).finished());
+  EXPECT_EQ(mapped.Labels, (std::vector<std::string>{ "7", "8" }));
+
+  // --ants-csv from a Slicer file with text labels: x,y,z,t = 0, the labels left out with a note.
+  const std::string fcsv = (m_Directory / "in.fcsv").string();
+  const foldfree::LandmarkSet points = TestPoints();
+  WriteFile(fcsv, FcsvInRAS(points.Points, { "first", "\"second, with comma\"", "third", "" }));
+  const std::string antsOut = (m_Directory / "for-ants.csv").string();
+  run = RunTransformPoints({ "-t", transform, "-p", fcsv, "-o", antsOut, "--ants-csv" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  EXPECT_NE(run.Err.find("labels were left out"), std::string::npos) << run.Err;
+  const std::string antsText = foldfree::testing::ReadText(antsOut);
+  EXPECT_EQ(antsText.rfind("x,y,z,t\n", 0), 0u) << antsText;
+  const foldfree::LandmarkSet antsMapped = foldfree::ReadLandmarkSet(antsOut);
+  EXPECT_EQ(antsMapped.Times, Eigen::VectorXd::Zero(4));
+  EXPECT_LT((antsMapped.Points.row(0).transpose() - (a * points.Points.row(0).transpose() + KnownTranslation)).norm(),
+            1e-9);
+
+  run = RunTransformPoints({ "-t", transform, "-p", fcsv, "-o", (m_Directory / "x.fcsv").string(), "--ants-csv" });
+  EXPECT_EQ(run.Code, foldfree::ExitUsage);
+  EXPECT_NE(run.Err.find("--ants-csv"), std::string::npos) << run.Err;
+}
+
+TEST_F(TransformPointsCommand, DamagedTransformInputsNameTheFileAndWriteNothing)
+{
+  const std::string in = (m_Directory / "in.csv").string();
+  foldfree::WriteLandmarkSet(in, TestPoints());
+  const std::string out = (m_Directory / "out.csv").string();
+  const auto expectFailure = [&](const std::string & transform, const std::vector<std::string> & named)
+  {
+    const CommandRun run = RunTransformPoints({ "-t", transform, "-p", in, "-o", out });
+    EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out << run.Err;
+    EXPECT_EQ(run.Err.rfind("foldfree transform-points: --transform '" + transform + "'", 0), 0u) << run.Err;
+    for (const std::string & text : named)
+    {
+      EXPECT_NE(run.Err.find(text), std::string::npos) << "expected '" << text << "' in\n" << run.Err;
+    }
+    EXPECT_EQ(run.Err.find("not valid JSON"), std::string::npos) << run.Err;
+    EXPECT_FALSE(fs::exists(out)) << transform;
+  };
+  const auto path = [&](const char * name, const std::string & text)
+  {
+    const std::string file = (m_Directory / name).string();
+    WriteFile(file, text);
+    return file;
+  };
+  expectFailure(path("garbage.nii.gz", "not an image"), { "no ITK image reader" });
+  expectFailure(path("garbage.h5", "\x89HDF\r\n\x1a\n and then nothing"), { "cannot read the ITK transform file" });
+  expectFailure(path("garbage.tfm", "hello\n"), { "not an ITK transform file" });
+  expectFailure(path("TransformParameters.0.txt", "(Transform \"BSplineTransform\")\n(NumberOfParameters 3)\n"),
+                { "elastix TransformParameters", "transformix -def all" });
+  expectFailure(
+    path("truncated.tfm",
+         "#Insight Transform File V1.0\n#Transform 0\nTransform: AffineTransform_double_3_3\nParameters: 1 0 0\n"),
+    { "AffineTransform_double_3_3", "3 numbers on its Parameters line, but needs 12" });
+  expectFailure(path("unknown.xfm", "MNI Transform File\n"), { "unknown transform file kind", ".h5", ".nii.gz" });
+
+  // A scalar image is not a field.
+  using ScalarType = itk::Image<float, 3>;
+  auto scalar = ScalarType::New();
+  ScalarType::RegionType region;
+  region.SetSize({ { 3, 3, 3 } });
+  scalar->SetRegions(region);
+  scalar->Allocate(true);
+  const std::string scalarPath = (m_Directory / "scalar.mha").string();
+  auto writer = itk::ImageFileWriter<ScalarType>::New();
+  writer->SetInput(scalar);
+  writer->SetFileName(scalarPath);
+  writer->Update();
+  expectFailure(scalarPath, { "scalar image", "not a displacement field" });
+}
+
+TEST_F(TransformPointsCommand, FoldoverFreeRBFTransformH5MapsLikeItsJsonMap)
+{
+  // FoldFree's own ITK transform, written by ITK's TransformFileWriter (its map travels in the FixedParameters).
+  auto transform = itk::FoldoverFreeRBFTransform<double, 3>::New();
+  transform->SetCompositeMap(*s_Map);
+  const std::string h5 = (m_Directory / "FoldoverFree.h5").string();
+  WriteTransform(transform, h5);
+  const std::string in = (m_Directory / "in.csv").string();
+  const std::string out = (m_Directory / "out.csv").string();
+  const std::string back = (m_Directory / "back.csv").string();
+  const foldfree::LandmarkSet input = TestPoints();
+  foldfree::WriteLandmarkSet(in, input);
+  CommandRun run = RunTransformPoints({ "-t", h5, "-p", in, "-o", out });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  EXPECT_NE(run.Out.find("FoldoverFreeRBFTransform_double_3_3"), std::string::npos) << run.Out;
+  const foldfree::LandmarkSet mapped = foldfree::ReadLandmarkSet(out);
+  for (Eigen::Index r = 0; r < input.Points.rows(); ++r)
+  {
+    EXPECT_LT((mapped.Points.row(r).transpose() - Forward(*s_Map, input.Points.row(r).transpose())).norm(), 1e-9)
+      << "point " << r;
+  }
+  run = RunTransformPoints({ "-t", h5, "-p", out, "-o", back, "--inverse" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  EXPECT_LT((foldfree::ReadLandmarkSet(back).Points - input.Points).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 } // namespace

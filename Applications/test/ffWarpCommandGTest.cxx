@@ -9,11 +9,16 @@
 #include "ffTestingHelpers.h"
 
 #include "itkDisplacementFieldTransform.h"
+#include "itkFoldoverFreeRBFTransform.h"
+#include "itkFoldoverFreeTransformFactory.h"
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkResampleImageFilter.h"
+#include "itkTransformFileReader.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -451,4 +456,154 @@ TEST(WarpCommand, TwoDimensionalSliceWithBSplineInterpolation)
   SliceType::IndexType at100 = { { 100, 100 } };
   EXPECT_NEAR(reader->GetOutput()->GetPixel(at80), original->GetOutput()->GetPixel(at100), 1);
   EXPECT_NEAR(reader->GetOutput()->GetPixel(at100), original->GetOutput()->GetPixel(at80), 1);
+}
+
+// Issue 18's acceptance on the real Colin27 (Debian mricron-data): the map saved as ITK transform files and read back
+// by stock ITK reproduces `foldfree warp` -- FoldFree's own transform (.h5, .tfm) exactly, the
+// DisplacementFieldTransform .h5 (what Slicer and ANTs load) to 1e-4 of the intensity range.
+TEST(WarpCommand, ITKTransformFilesReadByStockITKReproduceTheColin27Warp)
+{
+  using FloatImageType = itk::Image<float, 3>;
+  const auto directory = foldfree::testing::TestOutputDirectory("WarpCommand.Colin27ITKTransforms");
+  const auto path = [&directory](const char * name) { return (directory / name).string(); };
+  // A float copy of ch2.nii.gz, so the warped output is float too (no rounding to uint8 between the two warps).
+  auto colin27 = itk::ImageFileReader<FloatImageType>::New();
+  colin27->SetFileName(foldfree::testing::PackageFile("mricron-data", "ch2.nii.gz"));
+  colin27->Update();
+  auto copy = itk::ImageFileWriter<FloatImageType>::New();
+  copy->SetInput(colin27->GetOutput());
+  copy->SetFileName(path("colin27-float.nii.gz"));
+  copy->Update();
+  const CommandRun run = RunWarp({ "--moving",
+                                   path("colin27-float.nii.gz"),
+                                   "--fixed-landmarks",
+                                   foldfree::testing::DataPath("Landmarks/colin27-fixed.fcsv"),
+                                   "--moving-landmarks",
+                                   foldfree::testing::DataPath("Landmarks/colin27-moving.fcsv"),
+                                   "--kernel",
+                                   "gaussian:30",
+                                   "--output",
+                                   path("warped.nii.gz"),
+                                   "--transform",
+                                   path("transform.h5"),
+                                   "--displacement-transform",
+                                   path("displacement.h5"),
+                                   "--quiet" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  EXPECT_NE(run.Out.find("displacement transform"), std::string::npos) << run.Out;
+  auto warpedReader = itk::ImageFileReader<FloatImageType>::New();
+  warpedReader->SetFileName(path("warped.nii.gz"));
+  warpedReader->Update();
+  const FloatImageType * warped = warpedReader->GetOutput();
+  float low = std::numeric_limits<float>::max();
+  float high = -low;
+  for (itk::ImageRegionConstIterator<FloatImageType> it(warped, warped->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    low = std::min(low, it.Get());
+    high = std::max(high, it.Get());
+  }
+  ASSERT_GT(high, low);
+
+  const auto resampleWith = [&](const std::string & file) -> FloatImageType::Pointer
+  {
+    auto reader = itk::TransformFileReaderTemplate<double>::New();
+    reader->SetFileName(file);
+    reader->Update();
+    using TransformType = itk::Transform<double, 3, 3>;
+    auto * transform = dynamic_cast<TransformType *>(reader->GetTransformList()->front().GetPointer());
+    EXPECT_NE(transform, nullptr) << file;
+    if (transform == nullptr)
+    {
+      return nullptr;
+    }
+    auto resample = itk::ResampleImageFilter<FloatImageType, FloatImageType, double, double>::New();
+    resample->SetInput(colin27->GetOutput());
+    resample->SetTransform(transform);
+    resample->SetInterpolator(itk::LinearInterpolateImageFunction<FloatImageType, double>::New());
+    resample->SetOutputParametersFromImage(colin27->GetOutput());
+    resample->Update();
+    return resample->GetOutput();
+  };
+  const auto largestDifference = [&](const FloatImageType * image)
+  {
+    double largest = 0.0;
+    itk::ImageRegionConstIterator<FloatImageType> a(image, image->GetBufferedRegion());
+    itk::ImageRegionConstIterator<FloatImageType> b(warped, warped->GetBufferedRegion());
+    for (; !a.IsAtEnd(); ++a, ++b)
+    {
+      largest = std::max(largest, std::abs(double(a.Get()) - double(b.Get())));
+    }
+    return largest;
+  };
+
+  // The DisplacementFieldTransform, read by stock ITK (no FoldFree registration needed).
+  const auto throughField = resampleWith(path("displacement.h5"));
+  ASSERT_TRUE(throughField);
+  const double fieldDifference = largestDifference(throughField);
+  EXPECT_LE(fieldDifference, 1e-4 * (double(high) - double(low))) << "intensity range " << low << " to " << high;
+  std::cout << "Colin27 resampled through the DisplacementFieldTransform .h5: largest difference " << fieldDifference
+            << " (intensity range " << high - low << ")" << std::endl;
+
+  // FoldFree's own transform file: the exact map. warp resamples through its float field (exact at the voxel
+  // centres to float rounding), so the two agree to the same bound.
+  itk::RegisterFoldoverFreeTransforms();
+  const auto throughMap = resampleWith(path("transform.h5"));
+  ASSERT_TRUE(throughMap);
+  const double mapDifference = largestDifference(throughMap);
+  EXPECT_LE(mapDifference, 1e-4 * (double(high) - double(low)));
+  std::cout << "Colin27 resampled through FoldFree's transform .h5: largest difference " << mapDifference << std::endl;
+}
+
+TEST(WarpCommand, TransformOutputsOfUnknownFormatAreRefusedBeforeAnyWork)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("WarpCommand.TransformFormats");
+  const std::string moving = WriteVolume(directory);
+  WriteSwapLandmarks(directory);
+  const auto path = [&directory](const char * name) { return (directory / name).string(); };
+  const std::vector<std::string> common{
+    "--moving",          moving,     "--fixed-landmarks",   path("fixed.fcsv"), "--moving-landmarks",
+    path("moving.fcsv"), "--output", path("warped.nii.gz"), "--quiet"
+  };
+  const auto runWith = [&](std::vector<std::string> extra)
+  {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunWarp(args);
+  };
+  CommandRun run = runWith({ "--transform", path("map.xfm") });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_NE(run.Err.find("--transform '" + path("map.xfm") + "': unknown transform extension"), std::string::npos)
+    << run.Err;
+  run = runWith({ "--displacement-transform", path("field.nii.gz") });
+  EXPECT_EQ(run.Code, foldfree::ExitFailure);
+  EXPECT_NE(run.Err.find("is written as .h5"), std::string::npos) << run.Err;
+  // Refused before the solve: nothing but the inputs in the folder.
+  EXPECT_EQ(FilesIn(directory), (std::vector<std::string>{ "fixed.fcsv", "moving.fcsv", "moving.nii.gz" }));
+
+  // .tfm is ITK's text format; the inverse displacement transform maps the moving landmark back.
+  run = runWith({ "--transform",
+                  path("map.tfm"),
+                  "--inverse-displacement-transform",
+                  path("inverse.h5"),
+                  "--kernel",
+                  "gaussian:20" });
+  ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
+  itk::RegisterFoldoverFreeTransforms();
+  auto reader = itk::TransformFileReaderTemplate<double>::New();
+  reader->SetFileName(path("map.tfm"));
+  reader->Update();
+  const auto * map =
+    dynamic_cast<const itk::FoldoverFreeRBFTransform<double, 3> *>(reader->GetTransformList()->front().GetPointer());
+  ASSERT_NE(map, nullptr);
+  itk::Point<double, 3> fixedLandmark;
+  fixedLandmark[0] = 6.0, fixedLandmark[1] = 0.0, fixedLandmark[2] = 0.0;
+  const auto mapped = map->TransformPoint(fixedLandmark);
+  EXPECT_NEAR(mapped[0], -6.0, 1.5e-3);
+  auto inverseReader = itk::TransformFileReaderTemplate<double>::New();
+  inverseReader->SetFileName(path("inverse.h5"));
+  inverseReader->Update();
+  const auto * inverse = dynamic_cast<const itk::DisplacementFieldTransform<double, 3> *>(
+    inverseReader->GetTransformList()->front().GetPointer());
+  ASSERT_NE(inverse, nullptr);
+  EXPECT_NEAR(inverse->TransformPoint(mapped)[0], 6.0, 2e-3);
 }

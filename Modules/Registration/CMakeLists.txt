@@ -2,7 +2,8 @@
 # the parts that are not templates on ITK types: landmark files and the JSON transform file.
 add_library(FoldFreeRegistration
   src/ffLandmarkFileIO.cxx
-  src/ffCompositeMapJSON.cxx)
+  src/ffCompositeMapJSON.cxx
+  src/ffCompositeMapParameters.cxx)
 add_library(FoldFree::Registration ALIAS FoldFreeRegistration)
 target_include_directories(FoldFreeRegistration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeRegistration

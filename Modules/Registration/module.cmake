@@ -16,4 +16,8 @@ inverse map, landmark files (Slicer .fcsv/.mrk.json, CSV, elastix .pts) and the 
     ITKIONIFTI
     ITKIOMeta
     ITKIONRRD
-    ITKIOPNG)
+    ITKIOPNG
+    ITKIOTransformBase
+    ITKIOTransformHDF5
+    ITKIOTransformInsightLegacy
+    ITKIOTransformMatlab)

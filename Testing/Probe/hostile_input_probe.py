@@ -1012,9 +1012,9 @@ def add_input_cases(c, vdb):
           {"cube.csv": PAIRS_HEADER + "-5,-5,-5,-5,-5,-5\n-2,0,0,2,0,0\n2,0,0,-2,0,0\n"})
     cube_fixed = [(-5, -5, -5), (5, 5, -5), (5, -5, 5), (-5, 5, 5), (0, 0, 0)]
     for ext in (".mrk.json",):
-        base = landmark_set_base("tetwarp", "--source-landmarks", "--target-landmarks", ext)
-        c.add_variants("tetwarp", "--source-landmarks", single_set_variants(ext, cube_fixed, core=True), base)
-        c.add_variants("tetwarp", "--target-landmarks", single_set_variants(ext, cube_fixed, core=True)[1:2], base)
+        base = landmark_set_base("tetwarp", "--fixed-landmarks", "--moving-landmarks", ext)
+        c.add_variants("tetwarp", "--fixed-landmarks", single_set_variants(ext, cube_fixed, core=True), base)
+        c.add_variants("tetwarp", "--moving-landmarks", single_set_variants(ext, cube_fixed, core=True)[1:2], base)
     # demo: its landmark pair table (2-D or 3-D).
     c.add_variants("demo", "-l", pair_variants(core=True))
     c.add("demo -l 2-D table", set_option(BASES["demo"], "-l", "2d.csv"), ACCEPT,

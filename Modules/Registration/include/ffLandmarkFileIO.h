@@ -26,6 +26,18 @@ struct LandmarkSet
   Eigen::MatrixXd Points;
   /** #L labels ("" where the file has none) after a read; empty or #L for a write. */
   std::vector<std::string> Labels;
+  /** The `t` column of an ANTs point CSV (antsApplyTransformsToPoints' x,y,z,t): #L values after reading a .csv/.txt
+   * whose header has a `t` column, empty otherwise. A .csv/.txt written with #L values here gets ANTs' layout. */
+  Eigen::VectorXd Times;
+};
+
+/** Which point of each line of a transformix `outputpoints.txt` ReadLandmarkSet takes. */
+enum class TransformixPoint
+{
+  /** `InputPoint`: the point transformix was given (fixed space, LPS mm; also when it was given as an index). */
+  Input,
+  /** `OutputPoint`: its image T(InputPoint) through the elastix transform (moving space, LPS mm). */
+  Output
 };
 
 /** \class ImageGeometry
@@ -66,31 +78,46 @@ struct LandmarkPairs
  *   and coordinateUnits (must be mm when present). A control point whose positionStatus is present and not
  *   `defined` is refused rather than skipped, because skipping it would shift every later pair.
  * - `.csv`, `.txt` a header row naming x, y[, z] and optionally label (any order, case-insensitive), then one
- *   point per row, LPS mm; `#` lines are comments; a missing z column means z = 0.
+ *   point per row, LPS mm; `#` lines are comments; a missing z column means z = 0. A `t` column (ANTs'
+ *   antsApplyTransformsToPoints CSV, header x,y,z,t, LPS mm) is read into Times; other columns are ignored.
+ * - `.txt` whose first line begins with `Point` and holds `; InputPoint = [`: transformix's `outputpoints.txt`
+ *   (`Point 0 ; InputIndex = [ ... ] ; InputPoint = [ ... ] ; OutputIndexFixed = [ ... ] ; OutputPoint = [ ... ] ;
+ *   Deformation = [ ... ]`, 2 or 3 numbers in each bracket, LPS mm); `transformixPoint` says which point is read.
+ *   Labels are "" (transformix numbers its points in order).
  * - `.pts` elastix/transformix: `point` or `index`, the count, then one point per line (2 or 3 numbers; 2 means
  *   z = 0). `point` is LPS physical; `index` is a continuous voxel index of `geometry`, which must be given.
  *
- * `geometry` is used only for `.pts` index files.
+ * `geometry` is used only for `.pts` index files, `transformixPoint` only for transformix output.
  * Throws InputError, its message beginning with `path` and naming the line and field where one is at fault:
  * unknown extension (the message lists the supported ones), missing or unreadable file, malformed number,
  * NaN/Inf, no points, a .pts count that does not match its lines, an IJK or unknown coordinate system.
  * @return #L points in LPS mm and #L labels */
 LandmarkSet
-ReadLandmarkSet(const std::string & path, const ImageGeometry * geometry = nullptr);
+ReadLandmarkSet(const std::string & path,
+                const ImageGeometry * geometry = nullptr,
+                TransformixPoint transformixPoint = TransformixPoint::Input);
 
 /** Writes `set` (LPS mm) in the format of the extension of `path` (see ReadLandmarkSet), converted to `system`:
  * .fcsv and .mrk.json state the system they hold; .csv/.txt and .pts hold LPS only, so RAS is refused there.
- * `pointsAsIndex` writes a .pts `index` file of `geometry` (only .pts). Numbers are written so that they read back
- * to the same double. The file is written to a temporary file and renamed into place, and everything is validated
- * before anything is created: on InputError (message beginning with `path`) no file is left behind. Throws for:
- * not #L by 3 with #L >= 1, NaN/Inf, a label count other than 0 or #L, line breaks in labels of CSV formats,
- * RAS or index where the format cannot hold them, a missing or non-invertible geometry, an unwritable path. */
+ * `pointsAsIndex` writes a .pts `index` file of `geometry` (only .pts). A .csv/.txt is written `x,y,z,label`, or, when
+ * set.Times holds #L values, in the layout of ANTs' antsApplyTransformsToPoints: `x,y,z,t`, plus `label` only when
+ * every label is a number (ANTs reads numeric columns only and passes them through). Numbers are written so that they
+ * read back to the same double. The file is written to a temporary file and renamed into place, and everything is
+ * validated before anything is created: on InputError (message beginning with `path`) no file is left behind. Throws
+ * for: not #L by 3 with #L >= 1, NaN/Inf (in Times too), a Times count other than 0 or #L, a label count other than 0
+ * or #L, line breaks in labels of CSV formats, RAS or index where the format cannot hold them, a missing or
+ * non-invertible geometry, an unwritable path. */
 void
 WriteLandmarkSet(const std::string & path,
                  const LandmarkSet & set,
                  CoordinateSystem system = CoordinateSystem::LPS,
                  bool pointsAsIndex = false,
                  const ImageGeometry * geometry = nullptr);
+
+/** True when `labels` is not empty and every label is a finite number (from_chars, no spaces): what the `label` column
+ * of an ANTs point CSV may hold, so WriteLandmarkSet writes it there (text labels are left out of ANTs' layout). */
+bool
+LabelsAreNumbers(const std::vector<std::string> & labels);
 
 /** Reads a landmark pair CSV (fixed_x..moving_z header, see ReadLandmarkPairTable). A 2-D table gets z = 0.
  * Throws InputError with a message beginning with `pairsPath`. */

@@ -10,30 +10,39 @@
 #include "itkInterpolateImageFunction.h"
 #include "itkVector.h"
 
-#include <mutex>
 #include <vector>
 
 namespace itk
 {
 
 /** \class FoldoverFreeLandmarkWarpImageFilter
- * \brief Warps the moving image onto landmarks with a map whose Jacobian determinant is positive at every output
- * voxel (FoldFree's iterative RBF deformation, thesis Sec. 4.2).
+ * \brief Warps the moving image onto landmarks with a map whose Jacobian determinant is positive at every point of
+ * the output grid's box (FoldFree's iterative RBF deformation, thesis Sec. 4.2): a convenience composite of
+ * FoldoverFreeRBFTransform and stock ITK.
  *
- * ITK's convention: the map T goes from the output (fixed) space to the moving space, constraints C^(0) are the
- * fixed landmarks and C* the moving landmarks, and output(x) = moving(T(x)). The solve certifies the whole box of the
- * output grid (one voxel of margin) with foldfree::CellCertificate: det J > 0 at every point of it, not only at the
- * voxel centres, and bounded distortion; it does not depend on the number of voxels. The composite map is then
- * evaluated once per output voxel; the Jacobian-determinant output is its analytic det J (chain rule). The written
- * field is measured afterwards by finite differences (central and the strict stencils); see RepairDigitalFolds.
+ * ITK's convention: the map T goes from the output (fixed) space to the moving space, the fixed landmarks C^(0) are
+ * points of the output space, the moving landmarks C* where they must land, and output(x) = moving(T(x)).
  *
- * Outputs: 0 the warped image; 1 the displacement field u(x) = T(x) - x in LPS mm on the output grid (ITK's
- * convention, usable as itk::DisplacementFieldTransform); 2 the Jacobian determinant det dT/dx.
- * The output grid is the reference image's (SetReferenceImage, UseReferenceImageOn) or origin/spacing/size/
- * direction set explicitly; by default the moving image's own.
+ * What it does: solves once with FoldoverFreeRBFTransform, certified over the output grid's box with a voxel of
+ * margin (foldfree::CellCertificate: det J > 0 at every point, not only at voxel centres, independent of the number of
+ * voxels), in a tbb::task_arena of the filter's work units; then evaluates the map once per voxel of the requested
+ * region with TransformJacobianDeterminantImageSource (output 2, analytic det dT/dx, and output 1, the field
+ * u(x) = T(x) - x in LPS mm, usable as itk::DisplacementFieldTransform, from the same block evaluation) and resamples
+ * the moving image through that field with itk::WarpImageFilter (output 0; on the field's own grid it takes each
+ * voxel's displacement as it is, so the image equals ResampleImageFilter with GetTransform(), tested voxel for voxel).
+ * One block pass instead of ResampleImageFilter's and TransformToDisplacementFieldFilter's point-by-point passes:
+ * 4-5x faster on 60 landmarks. The solve is cached: a later Update() with the same landmarks, settings and output grid
+ * (a streamed piece, another output) reuses it.
  *
- * The whole output is computed at once; the iteration runs on TBB threads and reports progress, the resampling runs
- * on ITK's threads.
+ * The written field is measured afterwards (DisplacementFieldJacobianAnalysis: direction-correct central differences
+ * and the strict stencils of Liu et al. 2024); with RepairDigitalFolds (the default) a failure repeats the solve once
+ * with every voxel checked. Both need the whole field, so with RepairDigitalFolds or EnforceDigitalDiffeomorphism on,
+ * or the certificate off, the filter computes the largest possible region; turn them off to stream it
+ * (StreamingImageFilter, ImageFileWriter::SetNumberOfStreamDivisions): the pieces then equal one whole run voxel for
+ * voxel. Lighter still: the transform (GetTransform(), or FoldoverFreeRBFTransform alone) with stock filters.
+ *
+ * Events: StartEvent, an IterationEvent after every step of the solve (GetCurrentIteration()), ProgressEvent
+ * throughout (the solve 0-0.85, resampling to 1), EndEvent.
  * \ingroup FoldFreeRegistration
  */
 template <typename TInputImage, typename TOutputImage = TInputImage, typename TFieldValueType = float>
@@ -91,15 +100,47 @@ public:
     return m_MovingLandmarks;
   }
 
-  /** Kernel, safety factor, iteration limit, rerouting, observer. A Tolerance <= 0 (the default) means 1e-3 of the
-   * smallest output spacing. The filter's default options have the cell certificate on (Certificate.Enabled); an empty
-   * certificate domain means the output grid's box with a voxel of margin. */
+  /** The radial basis function (default biharmonic). */
+  void
+  SetKernel(const foldfree::RadialKernel & kernel);
+  const foldfree::RadialKernel &
+  GetKernel() const
+  {
+    return m_Options.Kernel;
+  }
+  /** s in delta = min(1, s * bound) (Eq. 4.15), in (0, 1). Default 0.9. */
+  itkSetClampMacro(SafetyFactor, double, 1e-6, 1.0 - 1e-6);
+  itkGetConstMacro(SafetyFactor, double);
+  /** Landmarks must end this close to their targets (mm); 0 (the default): 1e-3 of the smallest output spacing. */
+  itkSetClampMacro(Tolerance, double, 0.0, NumericTraits<double>::max());
+  itkGetConstMacro(Tolerance, double);
+  itkSetClampMacro(MaximumNumberOfIterations, unsigned int, 1, 1000000);
+  itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
+  /** Reroute landmark pairs whose straight paths would cross (Sec. 3.4.4). Default on. */
+  itkSetMacro(RerouteCrossingPaths, bool);
+  itkGetConstMacro(RerouteCrossingPaths, bool);
+  itkBooleanMacro(RerouteCrossingPaths);
+  /** Certify the output box cell by cell (default on); off: Eq. 4.15 at the voxel centres only (wave 1). */
+  itkSetMacro(Certify, bool);
+  itkGetConstMacro(Certify, bool);
+  itkBooleanMacro(Certify);
+  /** K: singular values of J within [1/K, K] over the output box; +infinity (default): no bound beyond det J > 0. */
+  itkSetClampMacro(MaximumDistortion, double, 1.0, NumericTraits<double>::infinity());
+  itkGetConstMacro(MaximumDistortion, double);
+
+  /** All of Core's options at once, including those without a setter (crossing fraction, stall detection, the
+   * certificate's cells, domain and stencil spacing, a step limiter, an observer); the setters above change the same
+   * values. An empty certificate domain means the output grid's box with a voxel of margin. */
   void
   SetOptions(const OptionsType & options);
-  const OptionsType &
-  GetOptions() const
+  OptionsType
+  GetOptions() const;
+
+  /** During Update (an IterationEvent observer): the step just taken. */
+  const foldfree::IterationRecord &
+  GetCurrentIteration() const
   {
-    return m_Options;
+    return m_CurrentIteration;
   }
 
   /** Default: itk::LinearInterpolateImageFunction. Use NearestNeighborInterpolateImageFunction for label maps. */
@@ -144,6 +185,8 @@ public:
   itkBooleanMacro(RepairDigitalFolds);
   /** Whether the last Update() repeated the solve to repair digital folds. */
   itkGetConstMacro(Repaired, bool);
+  /** Whether the last Update() computed the whole field and measured it (not when a streamed piece was asked for). */
+  itkGetConstMacro(WrittenFieldMeasured, bool);
   /** Measured on the displacement field output after the last Update(): voxels failing the strict test, and voxels
    * whose central-difference det J is <= 0 (the measures any user applies to the written field). */
   itkGetConstMacro(DigitallyFoldedVoxels, SizeValueType);
@@ -186,7 +229,8 @@ public:
   itkGetConstMacro(StopReason, std::string);
   itkGetConstMacro(MinimumJacobianDeterminant, double);
   itkGetConstMacro(MaximumJacobianDeterminant, double);
-  /** Output voxels whose analytic det J (chain rule at the voxel centre) is <= 0; 0 by the certificate. */
+  /** Voxels of the last requested region whose analytic det J (chain rule at the voxel centre) is <= 0; 0 by the
+   * certificate. */
   itkGetConstMacro(FoldedVoxels, SizeValueType);
   itkGetConstMacro(SolveSeconds, double);
   itkGetConstMacro(ResampleSeconds, double);
@@ -216,16 +260,37 @@ private:
 
   void
   CheckLandmarks(const OutputImageType * output) const;
+  /** The whole grid enters the solve (samples, repair): the filter cannot compute pieces. */
+  bool
+  NeedsWholeGrid() const;
+  /** Whether the cached solve was made for the current settings and output grid. */
+  bool
+  SolveIsCurrent(const OutputImageType * output) const;
   void
-  ResampleRegion(const RegionType & region, const foldfree::CompositeMap<ImageDimension> & map);
-  foldfree::DeformationResult<ImageDimension>
-  Solve(const PointMatrixType & fixed, const PointMatrixType & moving, const OptionsType & options, bool enforce);
+  Solve(const OptionsType & options, bool enforce);
+  /** Resamples, fills the field and det J on the requested region, and measures the field if it is whole. */
   void
-  ResampleAndMeasure(const foldfree::CompositeMap<ImageDimension> & map);
+  ApplyTransform(float progressFrom, float progressTo);
 
   LandmarkContainer m_FixedLandmarks;
   LandmarkContainer m_MovingLandmarks;
+  // Core's options without the values that have setters (members below).
   OptionsType m_Options;
+  double m_SafetyFactor{ 0.9 };
+  double m_Tolerance{ 0.0 };
+  unsigned int m_MaximumNumberOfIterations{ 100 };
+  bool m_RerouteCrossingPaths{ true };
+  bool m_Certify{ true };
+  double m_MaximumDistortion{ NumericTraits<double>::infinity() };
+  foldfree::IterationRecord m_CurrentIteration{};
+  bool m_WrittenFieldMeasured{ false };
+  // The grid and filter time the cached transform was solved for.
+  TimeStamp m_SolveTime;
+  ModifiedTimeType m_SolvedFilterMTime{ 0 };
+  RegionType m_SolvedRegion;
+  PointType m_SolvedOrigin;
+  SpacingType m_SolvedSpacing;
+  DirectionType m_SolvedDirection;
   typename InterpolatorType::Pointer m_Interpolator;
   OutputPixelType m_DefaultPixelValue{};
   PointType m_OutputOrigin;
@@ -256,7 +321,6 @@ private:
   SizeValueType m_FoldedVoxels{ 0 };
   double m_SolveSeconds{ 0.0 };
   double m_ResampleSeconds{ 0.0 };
-  std::mutex m_StatisticsMutex;
 };
 
 } // namespace itk

@@ -8,16 +8,15 @@
 #include "ffInputError.h"
 
 #include "itkDisplacementFieldJacobianAnalysis.h"
-#include "itkImageScanlineIterator.h"
+#include "itkImageRegionConstIterator.h"
 #include "itkLinearInterpolateImageFunction.h"
-#include "itkMath.h"
-#include "itkProgressTransformer.h"
+#include "itkTransformJacobianDeterminantImageSource.h"
+#include "itkWarpImageFilter.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <sstream>
 #include <type_traits>
 
@@ -34,6 +33,8 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   this->SetNthOutput(2, this->MakeOutput(2));
   m_Options.Tolerance = 0.0;
   m_Options.Certificate.Enabled = true;
+  // The solve's arena and ITK's resampling take this many threads (ITK_GLOBAL_DEFAULT_NUMBER_OF_THREADS by default).
+  this->SetNumberOfWorkUnits(MultiThreaderBase::GetGlobalDefaultNumberOfThreads());
   m_OutputOrigin.Fill(0.0);
   m_OutputSpacing.Fill(1.0);
   m_OutputDirection.SetIdentity();
@@ -96,6 +97,35 @@ void
 FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::SetOptions(const OptionsType & options)
 {
   m_Options = options;
+  m_SafetyFactor = options.SafetyFactor;
+  m_Tolerance = options.Tolerance;
+  m_MaximumNumberOfIterations = options.MaximumIterations;
+  m_RerouteCrossingPaths = options.RerouteCrossingPaths;
+  m_Certify = options.Certificate.Enabled;
+  m_MaximumDistortion = options.Certificate.MaximumDistortion;
+  this->Modified();
+}
+
+template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
+auto
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::GetOptions() const -> OptionsType
+{
+  OptionsType options = m_Options;
+  options.SafetyFactor = m_SafetyFactor;
+  options.Tolerance = m_Tolerance;
+  options.MaximumIterations = m_MaximumNumberOfIterations;
+  options.RerouteCrossingPaths = m_RerouteCrossingPaths;
+  options.Certificate.Enabled = m_Certify;
+  options.Certificate.MaximumDistortion = m_MaximumDistortion;
+  return options;
+}
+
+template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
+void
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::SetKernel(
+  const foldfree::RadialKernel & kernel)
+{
+  m_Options.Kernel = kernel;
   this->Modified();
 }
 
@@ -159,8 +189,30 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   DataObject * output)
 {
   Superclass::EnlargeOutputRequestedRegion(output);
-  // Every voxel enters every step length (Eq. 4.15): the solve cannot be streamed in pieces.
-  output->SetRequestedRegionToLargestPossibleRegion();
+  // A certified solve does not depend on the grid's voxels, so any piece can be computed; the voxel-sampled solves and
+  // the repair (a measure of the whole field) need them all.
+  if (NeedsWholeGrid())
+  {
+    output->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
+bool
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::NeedsWholeGrid() const
+{
+  return m_RepairDigitalFolds || m_EnforceDigitalDiffeomorphism || !m_Certify;
+}
+
+template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
+bool
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::SolveIsCurrent(
+  const OutputImageType * output) const
+{
+  return m_Transform->GetCompositeMap().GetNumberOfSteps() + m_Iterations.size() > 0 &&
+         m_SolvedFilterMTime == this->GetMTime() && m_SolvedRegion == output->GetLargestPossibleRegion() &&
+         m_SolvedOrigin == output->GetOrigin() && m_SolvedSpacing == output->GetSpacing() &&
+         m_SolvedDirection == output->GetDirection();
 }
 
 template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
@@ -203,129 +255,121 @@ void
 FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::GenerateData()
 {
   using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
   this->AllocateOutputs();
   OutputImageType * output = this->GetOutput();
   CheckLandmarks(output);
-
-  PointMatrixType fixed(static_cast<Eigen::Index>(m_FixedLandmarks.size()), ImageDimension);
-  PointMatrixType moving(static_cast<Eigen::Index>(m_MovingLandmarks.size()), ImageDimension);
-  for (std::size_t k = 0; k < m_FixedLandmarks.size(); ++k)
+  constexpr float solveShare = 0.85f;
+  if (SolveIsCurrent(output))
   {
-    for (unsigned int d = 0; d < ImageDimension; ++d)
-    {
-      fixed(Eigen::Index(k), d) = m_FixedLandmarks[k][d];
-      moving(Eigen::Index(k), d) = m_MovingLandmarks[k][d];
-    }
+    // A streamed piece, or another output of the same solve: only the resampling runs.
+    const auto start = Clock::now();
+    this->UpdateProgress(0.0f);
+    ApplyTransform(0.0f, 1.0f);
+    m_ResampleSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    this->UpdateProgress(1.0f);
+    return;
   }
 
-  OptionsType options = m_Options;
+  const auto start = Clock::now();
+  OptionsType options = this->GetOptions();
   if (!(options.Tolerance > 0.0))
   {
     const SpacingType spacing = output->GetSpacing();
     options.Tolerance = 1e-3 * *std::min_element(spacing.Begin(), spacing.End());
   }
-  // Progress of the solve: the residual falls from its start to the tolerance; log scale, since the late steps
-  // (delta = 1 or close) remove most of what is left.
-  double initialResidual = 0.0;
-  for (Eigen::Index k = 0; k < fixed.rows(); ++k)
+  this->UpdateProgress(0.0f);
+  m_Repaired = false;
+  Solve(options, m_EnforceDigitalDiffeomorphism);
+  const auto solved = Clock::now();
+  m_SolveSeconds = std::chrono::duration<double>(solved - start).count();
+  this->UpdateProgress(std::max(solveShare, this->GetProgress()));
+  ApplyTransform(solveShare, 0.95f);
+  if (m_RepairDigitalFolds && !m_EnforceDigitalDiffeomorphism && m_WrittenFieldMeasured &&
+      (m_DigitallyFoldedVoxels > 0 || m_CentralDifferenceFoldedVoxels > 0))
   {
-    initialResidual = std::max(initialResidual, (moving.row(k) - fixed.row(k)).norm());
+    // The certificate holds for the smooth map; the written grid failed a finite-difference test: solve again with
+    // every voxel checked in every step.
+    Solve(options, true);
+    m_Repaired = true;
+    m_SolveSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    ApplyTransform(0.95f, 0.99f);
+  }
+  m_SolvedFilterMTime = this->GetMTime();
+  m_SolvedRegion = output->GetLargestPossibleRegion();
+  m_SolvedOrigin = output->GetOrigin();
+  m_SolvedSpacing = output->GetSpacing();
+  m_SolvedDirection = output->GetDirection();
+  m_ResampleSeconds = std::chrono::duration<double>(Clock::now() - start).count() - m_SolveSeconds;
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
+void
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::Solve(const OptionsType & baseOptions,
+                                                                                       bool enforce)
+{
+  OutputImageType * output = this->GetOutput();
+  OptionsType options = baseOptions;
+  m_DigitalDiffeomorphismStatistics = {};
+  auto fixed = TransformType::PointSetType::New();
+  auto moving = TransformType::PointSetType::New();
+  auto fixedPoints = TransformType::PointSetType::PointsContainer::New();
+  auto movingPoints = TransformType::PointSetType::PointsContainer::New();
+  for (std::size_t k = 0; k < m_FixedLandmarks.size(); ++k)
+  {
+    fixedPoints->InsertElement(k, m_FixedLandmarks[k]);
+    movingPoints->InsertElement(k, m_MovingLandmarks[k]);
+  }
+  fixed->SetPoints(fixedPoints);
+  moving->SetPoints(movingPoints);
+
+  // The certified domain: the output grid's box (voxel edges) with a voxel of margin, and the fixed landmarks.
+  auto transform = TransformType::New();
+  if (options.Certificate.DomainLower.size() == 0)
+  {
+    transform->SetCertifiedDomainFromImage(output);
+    Eigen::VectorXd lower = transform->GetOptions().Certificate.DomainLower;
+    Eigen::VectorXd upper = transform->GetOptions().Certificate.DomainUpper;
+    const SpacingType spacing = output->GetSpacing();
+    const double margin = *std::max_element(spacing.Begin(), spacing.End());
+    for (const PointType & landmark : m_FixedLandmarks)
+    {
+      for (unsigned int d = 0; d < ImageDimension; ++d)
+      {
+        lower(d) = std::min(lower(d), landmark[d] - margin);
+        upper(d) = std::max(upper(d), landmark[d] + margin);
+      }
+    }
+    options.Certificate.DomainLower = lower;
+    options.Certificate.DomainUpper = upper;
+  }
+
+  // Progress of the solve: the residual falls from its start to the tolerance (log scale, since the late steps remove
+  // most of what is left); a repeated solve (repair) starts again from 0, and progress never goes back.
+  double initialResidual = 0.0;
+  for (std::size_t k = 0; k < m_FixedLandmarks.size() && k < m_MovingLandmarks.size(); ++k)
+  {
+    initialResidual = std::max(initialResidual, m_FixedLandmarks[k].EuclideanDistanceTo(m_MovingLandmarks[k]));
   }
   const auto userObserver = options.Observer;
   const double tolerance = options.Tolerance;
-  constexpr float solveShare = 0.85f;
   options.Observer = [this, userObserver, initialResidual, tolerance](const foldfree::IterationRecord & record)
   {
     if (userObserver)
     {
       userObserver(record);
     }
-    // A repeated solve (RepairDigitalFolds) starts again from 0: progress never goes back.
-    const float progress = solveShare * float(foldfree::ResidualProgress(initialResidual, record.Residual, tolerance));
+    m_CurrentIteration = record;
+    this->InvokeEvent(IterationEvent());
+    const float progress = 0.85f * float(foldfree::ResidualProgress(initialResidual, record.Residual, tolerance));
     if (progress > this->GetProgress())
     {
       this->UpdateProgress(progress);
     }
   };
 
-  // The certified domain: the output grid's box (voxel edges) with a voxel of margin, and the fixed landmarks.
-  if (options.Certificate.DomainLower.size() == 0)
-  {
-    const RegionType region = output->GetLargestPossibleRegion();
-    const SpacingType spacing = output->GetSpacing();
-    const double margin = *std::max_element(spacing.Begin(), spacing.End());
-    Eigen::VectorXd lower = Eigen::VectorXd::Constant(ImageDimension, std::numeric_limits<double>::infinity());
-    Eigen::VectorXd upper = -lower;
-    for (unsigned int corner = 0; corner < (1u << ImageDimension); ++corner)
-    {
-      ContinuousIndex<double, ImageDimension> index;
-      for (unsigned int d = 0; d < ImageDimension; ++d)
-      {
-        index[d] = double(region.GetIndex(d)) - 0.5 + (((corner >> d) & 1u) ? double(region.GetSize(d)) : 0.0);
-      }
-      PointType point;
-      output->TransformContinuousIndexToPhysicalPoint(index, point);
-      for (unsigned int d = 0; d < ImageDimension; ++d)
-      {
-        lower(d) = std::min(lower(d), point[d]);
-        upper(d) = std::max(upper(d), point[d]);
-      }
-    }
-    for (Eigen::Index k = 0; k < fixed.rows(); ++k)
-    {
-      lower = lower.cwiseMin(fixed.row(k).transpose());
-      upper = upper.cwiseMax(fixed.row(k).transpose());
-    }
-    options.Certificate.DomainLower = lower.array() - margin;
-    options.Certificate.DomainUpper = upper.array() + margin;
-  }
-
-  this->UpdateProgress(0.0f);
-  m_Repaired = false;
-  foldfree::DeformationResult<ImageDimension> result = Solve(fixed, moving, options, m_EnforceDigitalDiffeomorphism);
-  const auto solved = Clock::now();
-  m_SolveSeconds = std::chrono::duration<double>(solved - start).count();
-  this->UpdateProgress(std::max(solveShare, this->GetProgress()));
-  ResampleAndMeasure(result.Map);
-  if (m_RepairDigitalFolds && !m_EnforceDigitalDiffeomorphism &&
-      (m_DigitallyFoldedVoxels > 0 || m_CentralDifferenceFoldedVoxels > 0))
-  {
-    // The certificate holds for the smooth map; the written grid failed a finite-difference test: solve again with
-    // every voxel checked in every step.
-    result = Solve(fixed, moving, options, true);
-    m_Repaired = true;
-    m_SolveSeconds = std::chrono::duration<double>(Clock::now() - start).count();
-    ResampleAndMeasure(result.Map);
-  }
-  m_Iterations = result.Iterations;
-  m_Converged = result.Converged;
-  m_Residual = result.Residual;
-  m_StopReason = result.StopReason;
-  m_Certificate = result.Certificate;
-  m_Transform = TransformType::New();
-  typename TransformType::OptionsType transformOptions = options;
-  transformOptions.Observer = nullptr;
-  transformOptions.StepLimiter = m_Options.StepLimiter; // not the grid-bound digital check
-  m_Transform->SetOptions(transformOptions);
-  m_Transform->SetCompositeMap(std::move(result.Map));
-  m_ResampleSeconds = std::chrono::duration<double>(Clock::now() - solved).count();
-  this->UpdateProgress(1.0f);
-}
-
-template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
-auto
-FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::Solve(const PointMatrixType & fixed,
-                                                                                       const PointMatrixType & moving,
-                                                                                       const OptionsType & baseOptions,
-                                                                                       bool enforce)
-  -> foldfree::DeformationResult<ImageDimension>
-{
-  OutputImageType * output = this->GetOutput();
-  OptionsType options = baseOptions;
-  m_DigitalDiffeomorphismStatistics = {};
-  // The certified cells cover every point of the output box, so the voxels need not be samples; with the strict
-  // check enforced they are, and each step is shortened until no stencil of the grid folds.
+  // With the strict check enforced the voxels are samples, and each step is shortened until no stencil of the grid
+  // folds; without the certificate (wave 1, for comparison) Eq. 4.15 holds at the samples only: every voxel is one.
   PointMatrixType samples(0, ImageDimension);
   if (enforce)
   {
@@ -347,139 +391,118 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
         userLimiter ? userLimiter(proposed, positions, displacement) : proposed, positions, displacement);
     };
   }
-  // Without the certificate (wave 1, for comparison) Eq. 4.15 holds at the samples only: every voxel is one.
   if (enforce || !options.Certificate.Enabled)
   {
     samples = foldfree::ImageVoxelCentres<ImageDimension>(output);
   }
-  try
-  {
-    return foldfree::DeformFoldoverFree<ImageDimension>(std::move(samples), fixed, moving, options);
-  }
-  catch (const foldfree::InputError & error)
-  {
-    itkExceptionMacro(<< error.what());
-  }
+  transform->SetFixedLandmarks(fixed);
+  transform->SetMovingLandmarks(moving);
+  transform->SetSamplePoints(std::move(samples));
+  transform->SetOptions(options);
+  transform->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  transform->ComputeTransform();
+
+  m_Iterations = transform->GetIterations();
+  m_Converged = transform->GetConverged();
+  m_Residual = transform->GetResidual();
+  m_StopReason = transform->GetStopReason();
+  m_Certificate = transform->GetCertificate();
+  // The transform keeps the user's options: not the filter's observer or the grid-bound digital check.
+  OptionsType kept = options;
+  kept.Observer = nullptr;
+  kept.StepLimiter = m_Options.StepLimiter;
+  transform->SetOptions(kept);
+  transform->SetSamplePoints(PointMatrixType(0, ImageDimension));
+  m_Transform = transform;
 }
 
 template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
 void
-FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::ResampleAndMeasure(
-  const foldfree::CompositeMap<ImageDimension> & map)
+FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::ApplyTransform(float progressFrom,
+                                                                                                float progressTo)
 {
   OutputImageType * output = this->GetOutput();
-  m_Interpolator->SetInputImage(this->GetInput());
-  constexpr float solveShare = 0.85f;
-  const float first = std::max(solveShare, this->GetProgress());
-  ProgressTransformer resampleProgress(first, std::max(first, 0.95f), this);
+  const RegionType requested = output->GetRequestedRegion();
+  // The internal filters report into this filter's progress, each its share of [progressFrom, progressTo].
+  const auto forwardProgress = [this](ProcessObject * inner, float from, float to)
+  {
+    inner->AddObserver(ProgressEvent(),
+                       [this, inner, from, to](const EventObject &)
+                       {
+                         const float progress = from + (to - from) * inner->GetProgress();
+                         if (progress > this->GetProgress())
+                         {
+                           this->UpdateProgress(progress);
+                         }
+                       });
+  };
+  const float half = (progressTo - progressFrom) / 2.0f;
+
+  // One evaluation of the map per voxel gives the field and det J (the block form of the map);
+  using JacobianSourceType = TransformJacobianDeterminantImageSource<JacobianImageType, double, DisplacementFieldType>;
+  auto jacobianSource = JacobianSourceType::New();
+  jacobianSource->SetTransform(m_Transform);
+  jacobianSource->SetOutputParametersFromImage(output);
+  jacobianSource->ComputeDisplacementFieldOn();
+  jacobianSource->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  forwardProgress(jacobianSource, progressFrom, progressFrom + half);
+  // The outputs are of three types: grafted object to object (ImageSource::GraftNthOutput casts to its own type).
+  jacobianSource->GetOutput()->Graft(this->GetJacobianDeterminantImage());
+  jacobianSource->GetDisplacementField()->Graft(this->GetDisplacementField());
+  jacobianSource->GetOutput()->SetRequestedRegion(requested);
+  jacobianSource->GetDisplacementField()->SetRequestedRegion(requested);
+  jacobianSource->Update();
+  this->GetJacobianDeterminantImage()->Graft(jacobianSource->GetOutput());
+  this->GetDisplacementField()->Graft(jacobianSource->GetDisplacementField());
+
+  // then ITK's WarpImageFilter resamples the moving image through that field: on the field's own grid it takes each
+  // voxel's displacement as it is (no interpolation of the field), so the image is the map's, voxel for voxel. The
+  // field goes in as a copy without a source: this filter's own output as an inner filter's input would loop the
+  // pipeline.
+  auto field = DisplacementFieldType::New();
+  field->Graft(this->GetDisplacementField());
+  using WarpType = WarpImageFilter<InputImageType, OutputImageType, DisplacementFieldType>;
+  auto warp = WarpType::New();
+  warp->SetInput(this->GetInput());
+  warp->SetDisplacementField(field);
+  warp->SetInterpolator(m_Interpolator);
+  warp->SetEdgePaddingValue(m_DefaultPixelValue);
+  warp->SetOutputParametersFromImage(output);
+  warp->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  forwardProgress(warp, progressFrom + half, progressTo);
+  warp->GraftOutput(output);
+  warp->GetOutput()->SetRequestedRegion(requested);
+  warp->Update();
+  this->GraftOutput(warp->GetOutput());
+
   m_MinimumJacobianDeterminant = std::numeric_limits<double>::infinity();
   m_MaximumJacobianDeterminant = -std::numeric_limits<double>::infinity();
   m_FoldedVoxels = 0;
-  this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
-    output->GetRequestedRegion(),
-    [this, &map](const RegionType & region) { this->ResampleRegion(region, map); },
-    resampleProgress.GetProcessObject());
+  for (ImageRegionConstIterator<JacobianImageType> it(this->GetJacobianDeterminantImage(), requested); !it.IsAtEnd();
+       ++it)
+  {
+    const double determinant = it.Get();
+    m_MinimumJacobianDeterminant = std::min(m_MinimumJacobianDeterminant, determinant);
+    m_MaximumJacobianDeterminant = std::max(m_MaximumJacobianDeterminant, determinant);
+    m_FoldedVoxels += !(determinant > 0.0);
+  }
 
   // The written field, measured as any user would: direction-correct central differences and the strict stencils.
-  auto field = DisplacementFieldType::New();
-  field->Graft(this->GetDisplacementField());
+  m_WrittenFieldMeasured = requested == output->GetLargestPossibleRegion();
+  if (!m_WrittenFieldMeasured)
+  {
+    return;
+  }
+  auto measured = DisplacementFieldType::New();
+  measured->Graft(this->GetDisplacementField());
   auto analysis = DisplacementFieldJacobianAnalysis<DisplacementFieldType>::New();
-  analysis->SetDisplacementField(field);
+  analysis->SetDisplacementField(measured);
+  analysis->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   analysis->Update();
   m_DigitallyFoldedVoxels = analysis->GetDigitalDiffeomorphismFoldedVoxels();
   m_CentralDifferenceFoldedVoxels = analysis->GetCentralDifferenceFoldedVoxels();
   m_MinimumCentralDifferenceJacobianDeterminant = analysis->GetMinimumJacobianDeterminant();
   m_MaximumCentralDifferenceJacobianDeterminant = analysis->GetMaximumJacobianDeterminant();
-  this->UpdateProgress(std::max(0.95f, this->GetProgress()));
-}
-
-template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
-void
-FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>::ResampleRegion(
-  const RegionType & region,
-  const foldfree::CompositeMap<ImageDimension> & map)
-{
-  using MapType = foldfree::CompositeMap<ImageDimension>;
-  constexpr int W = MapType::BlockWidth;
-  OutputImageType * output = this->GetOutput();
-  DisplacementFieldType * field = this->GetDisplacementField();
-  JacobianImageType * jacobian = this->GetJacobianDeterminantImage();
-  const InputImageType * moving = this->GetInput();
-  using Accumulate = typename NumericTraits<OutputPixelType>::RealType;
-  // One scan line at a time, W voxels per map evaluation: the three outputs share the grid, so their iterators
-  // advance together, and the voxel centre moves by the first index axis' physical step along a line.
-  ImageScanlineIterator<OutputImageType> it(output, region);
-  ImageScanlineIterator<DisplacementFieldType> fieldIt(field, region);
-  ImageScanlineIterator<JacobianImageType> jacobianIt(jacobian, region);
-  PointType lineStart;
-  typename InterpolatorType::ContinuousIndexType movingIndex;
-  PointType mapped;
-  typename DisplacementFieldType::PixelType displacement;
-  double step[ImageDimension];
-  for (unsigned int d = 0; d < ImageDimension; ++d)
-  {
-    step[d] = output->GetDirection()(d, 0) * output->GetSpacing()[0];
-  }
-  typename MapType::VectorType centres[W];
-  typename MapType::VectorType images[W];
-  typename MapType::MatrixType jacobians[W];
-  double minimum = std::numeric_limits<double>::infinity();
-  double maximum = -minimum;
-  SizeValueType folded = 0;
-  const SizeValueType lineLength = region.GetSize(0);
-  for (; !it.IsAtEnd(); it.NextLine(), fieldIt.NextLine(), jacobianIt.NextLine())
-  {
-    output->TransformIndexToPhysicalPoint(it.GetIndex(), lineStart);
-    for (SizeValueType first = 0; first < lineLength; first += W)
-    {
-      const int count = int(std::min<SizeValueType>(W, lineLength - first));
-      for (int s = 0; s < count; ++s)
-      {
-        for (unsigned int d = 0; d < ImageDimension; ++d)
-        {
-          centres[s](d) = lineStart[d] + step[d] * double(first + SizeValueType(s));
-        }
-      }
-      map.TransformBlock(centres, count, images, jacobians);
-      for (int s = 0; s < count; ++s, ++it, ++fieldIt, ++jacobianIt)
-      {
-        for (unsigned int d = 0; d < ImageDimension; ++d)
-        {
-          mapped[d] = images[s](d);
-          displacement[d] = static_cast<TFieldValueType>(images[s](d) - centres[s](d));
-        }
-        const double determinant = jacobians[s].determinant();
-        minimum = std::min(minimum, determinant);
-        maximum = std::max(maximum, determinant);
-        folded += !(determinant > 0.0);
-        fieldIt.Set(displacement);
-        jacobianIt.Set(static_cast<TFieldValueType>(determinant));
-        moving->TransformPhysicalPointToContinuousIndex(mapped, movingIndex);
-        if (m_Interpolator->IsInsideBuffer(movingIndex))
-        {
-          const Accumulate value = static_cast<Accumulate>(m_Interpolator->EvaluateAtContinuousIndex(movingIndex));
-          if constexpr (std::is_integral<OutputPixelType>::value)
-          {
-            const Accumulate low = static_cast<Accumulate>(NumericTraits<OutputPixelType>::NonpositiveMin());
-            const Accumulate high = static_cast<Accumulate>(NumericTraits<OutputPixelType>::max());
-            it.Set(static_cast<OutputPixelType>(std::round(std::clamp(value, low, high))));
-          }
-          else
-          {
-            it.Set(static_cast<OutputPixelType>(value));
-          }
-        }
-        else
-        {
-          it.Set(m_DefaultPixelValue);
-        }
-      }
-    }
-  }
-  const std::lock_guard<std::mutex> lock(m_StatisticsMutex);
-  m_MinimumJacobianDeterminant = std::min(m_MinimumJacobianDeterminant, minimum);
-  m_MaximumJacobianDeterminant = std::max(m_MaximumJacobianDeterminant, maximum);
-  m_FoldedVoxels += folded;
 }
 
 template <typename TInputImage, typename TOutputImage, typename TFieldValueType>
@@ -491,8 +514,18 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
   os << indent << "FixedLandmarks: " << m_FixedLandmarks.size() << std::endl;
   os << indent << "MovingLandmarks: " << m_MovingLandmarks.size() << std::endl;
   os << indent << "Kernel: " << m_Options.Kernel.Describe() << std::endl;
-  os << indent << "Tolerance: " << m_Options.Tolerance << (m_Options.Tolerance > 0 ? "" : " (1e-3 spacing)")
-     << std::endl;
+  os << indent << "SafetyFactor: " << m_SafetyFactor << std::endl;
+  os << indent << "Tolerance: " << m_Tolerance << (m_Tolerance > 0 ? "" : " (1e-3 spacing)") << std::endl;
+  os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations << std::endl;
+  os << indent << "RerouteCrossingPaths: " << (m_RerouteCrossingPaths ? "On" : "Off") << std::endl;
+  os << indent << "Certify: " << (m_Certify ? "On" : "Off") << std::endl;
+  os << indent << "MaximumDistortion: " << m_MaximumDistortion << std::endl;
+  os << indent << "OutputOrigin: " << m_OutputOrigin << std::endl;
+  os << indent << "OutputSpacing: " << m_OutputSpacing << std::endl;
+  os << indent << "OutputDirection: " << m_OutputDirection << std::endl;
+  os << indent << "OutputSize: " << m_OutputSize << std::endl;
+  os << indent << "OutputStartIndex: " << m_OutputStartIndex << std::endl;
+  os << indent << "ReferenceImage: " << (m_ReferenceImage ? "set" : "(none)") << std::endl;
   os << indent << "Interpolator: " << (m_Interpolator ? m_Interpolator->GetNameOfClass() : "(none)") << std::endl;
   os << indent
      << "DefaultPixelValue: " << static_cast<typename NumericTraits<OutputPixelType>::PrintType>(m_DefaultPixelValue)
@@ -504,8 +537,9 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
      << m_DigitalDiffeomorphismStatistics.UnconstrainedSteps << " unconstrained steps)" << std::endl;
   os << indent << "RepairDigitalFolds: " << (m_RepairDigitalFolds ? "On" : "Off") << (m_Repaired ? " (repaired)" : "")
      << std::endl;
-  os << indent << "Written field: " << m_CentralDifferenceFoldedVoxels << " central-difference folds, "
-     << m_DigitallyFoldedVoxels << " strict-test failures" << std::endl;
+  os << indent << "Written field: " << (m_WrittenFieldMeasured ? "" : "(not measured: a piece) ")
+     << m_CentralDifferenceFoldedVoxels << " central-difference folds, " << m_DigitallyFoldedVoxels
+     << " strict-test failures" << std::endl;
   os << indent << "Certificate: " << m_Certificate.Cells << " cells, singular values in ["
      << m_Certificate.SingularValueLower << ", " << m_Certificate.SingularValueUpper << "], K "
      << m_Certificate.MaximumDistortion << std::endl;
@@ -513,6 +547,9 @@ FoldoverFreeLandmarkWarpImageFilter<TInputImage, TOutputImage, TFieldValueType>:
      << ", residual " << m_Residual << std::endl;
   os << indent << "Jacobian determinant: min " << m_MinimumJacobianDeterminant << ", max "
      << m_MaximumJacobianDeterminant << ", folded voxels " << m_FoldedVoxels << std::endl;
+  os << indent << "Transform: " << m_Transform->GetNameOfClass() << ", "
+     << m_Transform->GetCompositeMap().GetNumberOfSteps() << " steps" << std::endl;
+  os << indent << "SolveSeconds: " << m_SolveSeconds << ", ResampleSeconds: " << m_ResampleSeconds << std::endl;
 }
 
 } // namespace itk

@@ -296,6 +296,7 @@ struct ColumnLayout
 {
   int Axis[3]{ -1, -1, -1 };
   int Label{ -1 };
+  int Time{ -1 }; // ANTs' t column
 };
 
 ColumnLayout
@@ -315,6 +316,10 @@ FindColumns(const std::vector<std::string> & names)
     if (name == "label" && layout.Label < 0)
     {
       layout.Label = static_cast<int>(c);
+    }
+    if (name == "t" && layout.Time < 0)
+    {
+      layout.Time = static_cast<int>(c);
     }
   }
   return layout;
@@ -533,6 +538,7 @@ ReadPointCsv(const std::string & path, const std::string & text)
                  : "the header '" + Trim(lines[i]) + "' has no x and y columns (expected x,y,z and optionally label)");
   }
   std::vector<Eigen::Vector3d> points;
+  std::vector<double> times;
   LandmarkSet set;
   for (++i; i < lines.size(); ++i)
   {
@@ -557,6 +563,10 @@ ReadPointCsv(const std::string & path, const std::string & text)
         point[d] = ParseNumber(path, lineNumber, ColumnName(header, layout.Axis[d]), fields[layout.Axis[d]]);
       }
     }
+    if (layout.Time >= 0)
+    {
+      times.push_back(ParseNumber(path, lineNumber, ColumnName(header, layout.Time), fields[layout.Time]));
+    }
     points.push_back(point);
     set.Labels.push_back(layout.Label >= 0 ? fields[layout.Label] : std::string());
   }
@@ -565,6 +575,7 @@ ReadPointCsv(const std::string & path, const std::string & text)
     Fail(path, "the header is followed by no landmark points");
   }
   set.Points = ToMatrix(points);
+  set.Times = Eigen::Map<const Eigen::VectorXd>(times.data(), static_cast<Eigen::Index>(times.size()));
   return set;
 }
 
@@ -707,6 +718,120 @@ ReadElastixPts(const std::string & path, const std::string & text, const ImageGe
   return set;
 }
 
+/** True when `text` is transformix's outputpoints.txt: its first non-blank line begins with "Point" and holds the
+ * "InputPoint = [" field (a CSV header never does). */
+bool
+IsTransformixOutput(const std::string & text)
+{
+  for (const std::string & line : SplitLines(text))
+  {
+    const std::string trimmed = Trim(line);
+    if (!trimmed.empty())
+    {
+      return trimmed.compare(0, 5, "Point") == 0 && trimmed.find("InputPoint") != std::string::npos &&
+             trimmed.find('=') != std::string::npos;
+    }
+  }
+  return false;
+}
+
+/** transformix's outputpoints.txt (elastix TransformBase::TransformPointsSomePoints): one line per point,
+ * "Point\t<j>\t; InputIndex = [ i j k ]\t; InputPoint = [ x y z ]\t; OutputIndexFixed = [ ... ]\t; OutputPoint = [ ...
+ * ] \t; Deformation = [ ... ]" and optionally "\t; OutputIndexMoving = [ ... ]". Points are LPS mm. */
+LandmarkSet
+ReadTransformixOutput(const std::string & path, const std::string & text, TransformixPoint which)
+{
+  const std::string wanted = which == TransformixPoint::Input ? "InputPoint" : "OutputPoint";
+  const std::vector<std::string> lines = SplitLines(text);
+  std::vector<Eigen::Vector3d> points;
+  std::size_t dimension = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+  {
+    const std::size_t lineNumber = i + 1;
+    const std::string line = Trim(lines[i]);
+    if (line.empty())
+    {
+      continue;
+    }
+    std::vector<std::string> parts;
+    std::size_t begin = 0;
+    for (std::size_t end = line.find(';');; end = line.find(';', begin))
+    {
+      parts.push_back(Trim(line.substr(begin, end == std::string::npos ? std::string::npos : end - begin)));
+      if (end == std::string::npos)
+      {
+        break;
+      }
+      begin = end + 1;
+    }
+    const std::vector<std::string> head = SplitWhitespace(parts[0]);
+    if (head.size() != 2 || head[0] != "Point")
+    {
+      FailAt(path,
+             lineNumber,
+             "expected 'Point <number>' at the start of a transformix output line, not '" + parts[0].substr(0, 60) +
+               "'");
+    }
+    if (head[1] != std::to_string(points.size()))
+    {
+      FailAt(path,
+             lineNumber,
+             "'Point " + head[1].substr(0, 20) + "' where point " + std::to_string(points.size()) +
+               " was expected (transformix numbers its points from 0, one per line)");
+    }
+    bool found = false;
+    for (std::size_t k = 1; k < parts.size() && !found; ++k)
+    {
+      const auto equals = parts[k].find('=');
+      if (equals == std::string::npos || Trim(parts[k].substr(0, equals)) != wanted)
+      {
+        continue;
+      }
+      found = true;
+      const std::string value = Trim(parts[k].substr(equals + 1));
+      if (value.size() < 2 || value.front() != '[' || value.back() != ']')
+      {
+        FailAt(path, lineNumber, wanted + ": '" + value.substr(0, 60) + "' is not a bracketed list [ x y z ]");
+      }
+      const std::vector<std::string> tokens = SplitWhitespace(value.substr(1, value.size() - 2));
+      if (tokens.size() != 2 && tokens.size() != 3)
+      {
+        FailAt(path, lineNumber, wanted + ": " + std::to_string(tokens.size()) + " values; a point has 2 or 3");
+      }
+      if (dimension == 0)
+      {
+        dimension = tokens.size();
+      }
+      if (tokens.size() != dimension)
+      {
+        FailAt(path,
+               lineNumber,
+               wanted + ": " + std::to_string(tokens.size()) + " values, but the first point has " +
+                 std::to_string(dimension));
+      }
+      Eigen::Vector3d point = Eigen::Vector3d::Zero();
+      for (std::size_t d = 0; d < tokens.size(); ++d)
+      {
+        point[static_cast<Eigen::Index>(d)] = ParseNumber(
+          path, lineNumber, wanted + " value " + std::to_string(d + 1) + " (" + AxisNames[d] + ")", tokens[d]);
+      }
+      points.push_back(point);
+    }
+    if (!found)
+    {
+      FailAt(path, lineNumber, "no '" + wanted + " = [ ... ]' field on this transformix output line");
+    }
+  }
+  if (points.empty())
+  {
+    Fail(path, "holds no landmark points");
+  }
+  LandmarkSet set;
+  set.Points = ToMatrix(points);
+  set.Labels.assign(points.size(), std::string());
+  return set;
+}
+
 bool
 IsCsvFormat(FileFormat format)
 {
@@ -737,6 +862,23 @@ ValidateForWriting(const std::string & path,
              "cannot write point " + std::to_string(r) + ": its " + AxisNames[d] +
                " coordinate is not finite (NaN/Inf)");
       }
+    }
+  }
+  if (set.Times.size() != 0 && set.Times.size() != set.Points.rows())
+  {
+    Fail(path,
+         "cannot write " + std::to_string(set.Points.rows()) + " points with " + std::to_string(set.Times.size()) +
+           " t values");
+  }
+  if (set.Times.size() != 0 && format != FileFormat::Csv)
+  {
+    Fail(path, "only .csv and .txt files hold ANTs' t column");
+  }
+  for (Eigen::Index r = 0; r < set.Times.size(); ++r)
+  {
+    if (!std::isfinite(set.Times[r]))
+    {
+      Fail(path, "cannot write point " + std::to_string(r) + ": its t value is not finite (NaN/Inf)");
     }
   }
   if (!set.Labels.empty() && set.Labels.size() != static_cast<std::size_t>(set.Points.rows()))
@@ -833,9 +975,40 @@ WriteSlicerMarkupsJson(std::ostream & out,
   out << root.dump(2) << '\n';
 }
 
+} // namespace
+
+bool
+LabelsAreNumbers(const std::vector<std::string> & labels)
+{
+  return !labels.empty() && std::all_of(labels.begin(),
+                                        labels.end(),
+                                        [](const std::string & label)
+                                        {
+                                          double value = 0.0;
+                                          const char * end = label.data() + label.size();
+                                          const auto [last, error] = std::from_chars(label.data(), end, value);
+                                          return !label.empty() && error == std::errc() && last == end &&
+                                                 std::isfinite(value);
+                                        });
+}
+
+namespace
+{
 void
 WritePointCsv(std::ostream & out, const Eigen::MatrixXd & points, const LandmarkSet & set)
 {
+  if (set.Times.size() != 0)
+  {
+    // antsApplyTransformsToPoints: x,y,z,t first; further numeric columns pass through, text ones cannot.
+    const bool withLabels = LabelsAreNumbers(set.Labels);
+    out << (withLabels ? "x,y,z,t,label\n" : "x,y,z,t\n");
+    for (Eigen::Index r = 0; r < points.rows(); ++r)
+    {
+      out << points(r, 0) << ',' << points(r, 1) << ',' << points(r, 2) << ',' << set.Times[r];
+      out << (withLabels ? "," + LabelOf(set, r) : std::string()) << '\n';
+    }
+    return;
+  }
   out << "x,y,z,label\n";
   for (Eigen::Index r = 0; r < points.rows(); ++r)
   {
@@ -931,7 +1104,7 @@ MovingRowsForFixed(const std::string & fixedPath,
 } // namespace
 
 LandmarkSet
-ReadLandmarkSet(const std::string & path, const ImageGeometry * geometry)
+ReadLandmarkSet(const std::string & path, const ImageGeometry * geometry, TransformixPoint transformixPoint)
 {
   const FileFormat format = FormatOf(path);
   const std::string text = ReadWholeFile(path);
@@ -942,7 +1115,9 @@ ReadLandmarkSet(const std::string & path, const ImageGeometry * geometry)
     case FileFormat::SlicerJson:
       return ReadSlicerMarkupsJson(path, text);
     case FileFormat::Csv:
-      return ReadPointCsv(path, text);
+      return HasExtension(path, ".txt") && IsTransformixOutput(text)
+               ? ReadTransformixOutput(path, text, transformixPoint)
+               : ReadPointCsv(path, text);
     case FileFormat::ElastixPts:
       return ReadElastixPts(path, text, geometry);
   }

@@ -12,3 +12,7 @@ foldfree_add_gtest_driver(Registration NAME Transform
 foldfree_add_gtest_driver(Registration NAME Colin27
   SOURCES itkFoldoverFreeLandmarkWarpImageFilterGTest.cxx
   LIBRARIES FoldFree::Registration)
+# ITK transform files, streaming through stock filters, work units (a small synthetic image).
+foldfree_add_gtest_driver(Registration NAME TransformIO
+  SOURCES itkFoldoverFreeTransformIOGTest.cxx
+  LIBRARIES FoldFree::Registration)

@@ -590,3 +590,117 @@ TEST(LandmarkFileIOBadInput, FailedWritesLeaveNoFile)
   }
   EXPECT_TRUE(std::filesystem::is_empty(directory)) << "a refused write created a file";
 }
+
+namespace
+{
+/** Two points as transformix writes them (elastix TransformBase::TransformPointsSomePoints: tab-separated fields, a
+ * space after every number, OutputIndexMoving only when a moving image was given). */
+constexpr const char * TransformixOutput =
+  "Point\t0\t; InputIndex = [ 1 2 3 ]\t; InputPoint = [ 1.5 -2.25 3 ]\t; OutputIndexFixed = [ 2 2 4 ]\t; "
+  "OutputPoint = [ 2 -1.75 4.125 ]\t; Deformation = [ 0.5 0.5 1.125 ]\t; OutputIndexMoving = [ 2 2 4 ]\n"
+  "Point\t1\t; InputIndex = [ 0 0 0 ]\t; InputPoint = [ -10 20.5 0.001 ]\t; OutputIndexFixed = [ 0 0 0 ]\t; "
+  "OutputPoint = [ -9.5 21 1.001 ]\t; Deformation = [ 0.5 0.5 1 ]\n";
+} // namespace
+
+TEST(LandmarkFileIOTransformix, ReadsInputPointsByDefaultAndOutputPointsWhenAsked)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIOTransformix.Reads");
+  const std::string path = WriteFile(directory / "outputpoints.txt", TransformixOutput);
+  const LandmarkSet input = foldfree::ReadLandmarkSet(path);
+  ExpectPointsNear(input.Points, Rows({ { 1.5, -2.25, 3 }, { -10, 20.5, 0.001 } }), 0.0);
+  EXPECT_EQ(input.Labels, std::vector<std::string>(2));
+  EXPECT_EQ(input.Times.size(), 0);
+  const LandmarkSet output = foldfree::ReadLandmarkSet(path, nullptr, foldfree::TransformixPoint::Output);
+  ExpectPointsNear(output.Points, Rows({ { 2, -1.75, 4.125 }, { -9.5, 21, 1.001 } }), 0.0);
+  // The file's own Deformation column is OutputPoint - InputPoint: the two reads are the two ends of it.
+  ExpectPointsNear(output.Points - input.Points, Rows({ { 0.5, 0.5, 1.125 }, { 0.5, 0.5, 1 } }), 1e-12);
+
+  // 2-D transformix output: z = 0.
+  const std::string planar = WriteFile(
+    directory / "planar.txt",
+    "Point\t0\t; InputIndex = [ 1 1 ]\t; InputPoint = [ 1.000000 2.000000 ]\t; OutputIndexFixed = [ 26 51 ]\t; "
+    "OutputPoint = [ 25.712395 51.221179 ]\t; Deformation = [ 24.712395 49.221179 ]\n");
+  ExpectPointsNear(foldfree::ReadLandmarkSet(planar).Points, Rows({ { 1, 2, 0 } }), 0.0);
+}
+
+TEST(LandmarkFileIOTransformix, DamagedLinesNameTheFileLineAndField)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIOTransformix.Damaged");
+  const std::string good = "Point\t0\t; InputPoint = [ 1 2 3 ]\t; OutputPoint = [ 1 2 3 ]\n";
+  ExpectReadError(WriteFile(directory / "letters.txt", good + "Point\t1\t; InputPoint = [ 1 2x 3 ]\n"),
+                  { "line 2", "InputPoint value 2 (y)", "'2x'" });
+  ExpectReadError(WriteFile(directory / "nan.txt", good + "Point\t1\t; InputPoint = [ 1 nan 3 ]\n"),
+                  { "line 2", "finite" });
+  ExpectReadError(WriteFile(directory / "missing.txt", good + "Point\t1\t; OutputPoint = [ 1 2 3 ]\n"),
+                  { "line 2", "no 'InputPoint" });
+  ExpectReadError(WriteFile(directory / "count.txt", good + "Point\t1\t; InputPoint = [ 1 2 3 4 ]\n"),
+                  { "line 2", "4 values" });
+  ExpectReadError(WriteFile(directory / "mixed.txt", good + "Point\t1\t; InputPoint = [ 1 2 ]\n"),
+                  { "line 2", "first point has 3" });
+  ExpectReadError(WriteFile(directory / "bracket.txt", good + "Point\t1\t; InputPoint = 1 2 3\n"),
+                  { "line 2", "bracketed" });
+  ExpectReadError(WriteFile(directory / "order.txt", good + "Point\t7\t; InputPoint = [ 1 2 3 ]\n"),
+                  { "line 2", "'Point 7'", "point 1 was expected" });
+  ExpectReadError(WriteFile(directory / "other.txt", good + "x,y,z\n"), { "line 2", "'Point <number>'" });
+  ExpectInputError(
+    [&]()
+    {
+      foldfree::ReadLandmarkSet(WriteFile(directory / "no-output.txt", "Point\t0\t; InputPoint = [ 1 2 3 ]\n"),
+                                nullptr,
+                                foldfree::TransformixPoint::Output);
+    },
+    (directory / "no-output.txt").string(),
+    { "line 1", "no 'OutputPoint" });
+}
+
+TEST(LandmarkFileIOAnts, ReadsTheTColumnAndWritesAntsLayoutBack)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIOAnts.RoundTrip");
+  // antsApplyTransformsToPoints' CSV: x,y,z,t first, further numeric columns passed through (here label).
+  const std::string in = WriteFile(directory / "ants.csv", "x,y,z,t,label\n1.5,-2,3,0,1\n-4,5.25,-6,2.5,2\n");
+  const LandmarkSet set = foldfree::ReadLandmarkSet(in);
+  ExpectPointsNear(set.Points, Rows({ { 1.5, -2, 3 }, { -4, 5.25, -6 } }), 0.0);
+  ASSERT_EQ(set.Times.size(), 2);
+  EXPECT_EQ(set.Times[0], 0.0);
+  EXPECT_EQ(set.Times[1], 2.5);
+  EXPECT_EQ(set.Labels, (std::vector<std::string>{ "1", "2" }));
+
+  const std::string out = (directory / "out.csv").string();
+  foldfree::WriteLandmarkSet(out, set);
+  EXPECT_EQ(foldfree::testing::ReadText(out), "x,y,z,t,label\n1.5,-2,3,0,1\n-4,5.25,-6,2.5,2\n");
+  const LandmarkSet back = foldfree::ReadLandmarkSet(out);
+  ExpectPointsNear(back.Points, set.Points, 0.0);
+  EXPECT_EQ(back.Times, set.Times);
+
+  // Text labels cannot go into ANTs' numeric columns: x,y,z,t only.
+  LandmarkSet named = set;
+  named.Labels = { "F-1", "F-2" };
+  EXPECT_FALSE(foldfree::LabelsAreNumbers(named.Labels));
+  EXPECT_TRUE(foldfree::LabelsAreNumbers(set.Labels));
+  foldfree::WriteLandmarkSet(out, named);
+  EXPECT_EQ(foldfree::testing::ReadText(out), "x,y,z,t\n1.5,-2,3,0\n-4,5.25,-6,2.5\n");
+
+  // Without t values the layout is FoldFree's own.
+  named.Times.resize(0);
+  foldfree::WriteLandmarkSet(out, named);
+  EXPECT_EQ(foldfree::testing::ReadText(out).rfind("x,y,z,label\n", 0), 0u);
+}
+
+TEST(LandmarkFileIOAnts, BadTValuesAreRefused)
+{
+  const auto directory = foldfree::testing::TestOutputDirectory("LandmarkFileIOAnts.Bad");
+  ExpectReadError(WriteFile(directory / "t.csv", "x,y,z,t\n1,2,3,0\n1,2,3,later\n"),
+                  { "line 3", "column 4 (t)", "'later'" });
+  LandmarkSet set;
+  set.Points = Rows({ { 1, 2, 3 } });
+  set.Times = Eigen::VectorXd::Constant(1, std::numeric_limits<double>::quiet_NaN());
+  const std::string nan = (directory / "nan.csv").string();
+  ExpectInputError([&]() { foldfree::WriteLandmarkSet(nan, set); }, nan, { "t value", "finite" });
+  set.Times = Eigen::VectorXd::Zero(2);
+  ExpectInputError([&]() { foldfree::WriteLandmarkSet(nan, set); }, nan, { "1 points with 2 t values" });
+  set.Times = Eigen::VectorXd::Zero(1);
+  const std::string fcsv = (directory / "t.fcsv").string();
+  ExpectInputError([&]() { foldfree::WriteLandmarkSet(fcsv, set); }, fcsv, { "t column" });
+  EXPECT_FALSE(std::filesystem::exists(nan));
+  EXPECT_FALSE(std::filesystem::exists(fcsv));
+}

@@ -69,17 +69,24 @@ PointSet(const std::vector<PointType> & points)
   return set;
 }
 
+// The certified solve takes seconds: each configuration is solved once, every test gets a clone.
 TransformType::Pointer
 ComputedTransform(bool swap)
 {
-  std::vector<PointType> fixed;
-  std::vector<PointType> moving;
-  MakeLandmarks(fixed, moving, swap);
-  auto transform = TransformType::New();
-  transform->SetSourceLandmarks(PointSet(fixed));
-  transform->SetTargetLandmarks(PointSet(moving));
-  transform->ComputeTransform();
-  return transform;
+  static TransformType::Pointer solved[2];
+  if (solved[swap].IsNull())
+  {
+    std::vector<PointType> fixed;
+    std::vector<PointType> moving;
+    MakeLandmarks(fixed, moving, swap);
+    auto transform = TransformType::New();
+    transform->SetFixedLandmarks(PointSet(fixed));
+    transform->SetMovingLandmarks(PointSet(moving));
+    transform->ComputeTransform();
+    solved[swap] = transform;
+  }
+  TransformType::Pointer clone = solved[swap]->Clone();
+  return clone;
 }
 } // namespace
 
@@ -199,15 +206,15 @@ TEST(FoldoverFreeRBFTransform, RejectsBadLandmarksWithAnITKException)
   std::vector<PointType> moving;
   MakeLandmarks(fixed, moving, false);
   auto transform = TransformType::New();
-  transform->SetSourceLandmarks(PointSet(fixed));
+  transform->SetFixedLandmarks(PointSet(fixed));
   moving.pop_back();
-  transform->SetTargetLandmarks(PointSet(moving));
+  transform->SetMovingLandmarks(PointSet(moving));
   EXPECT_THROW(transform->ComputeTransform(), itk::ExceptionObject);
 
   fixed[1] = fixed[0];
   moving = fixed;
-  transform->SetSourceLandmarks(PointSet(fixed));
-  transform->SetTargetLandmarks(PointSet(moving));
+  transform->SetFixedLandmarks(PointSet(fixed));
+  transform->SetMovingLandmarks(PointSet(moving));
   try
   {
     transform->ComputeTransform();

@@ -12,15 +12,20 @@ namespace itk
 {
 
 /** \class FoldoverFreeLandmarkWarpMeshFilter
- * \brief Moves the points of a tetrahedral itk::Mesh so that each source landmark lands on its target, without
- * inverting any tetrahedron: ITK's TransformMeshFilter, with the transform built from the landmarks by the
+ * \brief Moves the points of a tetrahedral itk::Mesh so that each fixed landmark lands on its moving landmark,
+ * without inverting any tetrahedron: ITK's TransformMeshFilter, with the transform built from the landmarks by the
  * iterative foldover-free RBF deformation (thesis Ch. 4) and the per-tetrahedron check (DESIGN.md "Meshes").
  *
- * Source landmarks are where a point is, targets where it must go: a forward map of the mesh (unlike the image
- * filter, whose fixed landmarks are output-space points). Landmarks may be mesh points or any points. The output
+ * ITK's registration vocabulary, as in FoldoverFreeLandmarkWarpImageFilter: the map T goes from the fixed space to
+ * the moving space, T(fixed landmark k) = moving landmark k. The input mesh lives in the fixed space, and the output
+ * is the mesh mapped by T into the moving space (TransformMeshFilter's output(p) = T(p)): the fixed landmarks are
+ * where a point is, the moving landmarks where it must go. Landmarks may be mesh points or any points. The output
  * shares the input's cells, cell data and point data; only the points move. After Update(), GetResult() holds the
  * per-tetrahedron volume ratios, the iterations and the residual, and GetTransform() the map itself (to apply to
- * other points, or to save with foldfree::WriteCompositeMap()).
+ * other fixed-space points, or to save with foldfree::WriteCompositeMap()).
+ *
+ * SetSourceLandmarks/SetTargetLandmarks (and their getters) are the deprecated spellings of SetFixedLandmarks/
+ * SetMovingLandmarks, kept for one release; they will be removed after 0.2.
  *
  * Cells other than tetrahedra of dimension < 3 (boundary triangles, lines, vertices) are carried along; other 3-D
  * cells are refused.
@@ -51,20 +56,43 @@ public:
   using ResultType = foldfree::TetrahedralMeshDeformationResult;
   using TransformType = FoldoverFreeRBFTransform<double, 3>;
 
-  /** Where points are, and where each must go. */
+  /** Landmarks in the fixed space, where the mesh is (#L points), and where each must go in the moving space (#L
+   * points, in the same order). */
   void
-  SetSourceLandmarks(const LandmarkContainer & landmarks);
+  SetFixedLandmarks(const LandmarkContainer & landmarks);
   void
-  SetTargetLandmarks(const LandmarkContainer & landmarks);
+  SetMovingLandmarks(const LandmarkContainer & landmarks);
   const LandmarkContainer &
-  GetSourceLandmarks() const
+  GetFixedLandmarks() const
   {
-    return m_SourceLandmarks;
+    return m_FixedLandmarks;
   }
   const LandmarkContainer &
+  GetMovingLandmarks() const
+  {
+    return m_MovingLandmarks;
+  }
+
+  /** Deprecated spellings (source = fixed, target = moving), kept for one release. */
+  [[deprecated("use SetFixedLandmarks (ITK's Fixed/Moving vocabulary); removed after 0.2")]] void
+  SetSourceLandmarks(const LandmarkContainer & landmarks)
+  {
+    this->SetFixedLandmarks(landmarks);
+  }
+  [[deprecated("use SetMovingLandmarks (ITK's Fixed/Moving vocabulary); removed after 0.2")]] void
+  SetTargetLandmarks(const LandmarkContainer & landmarks)
+  {
+    this->SetMovingLandmarks(landmarks);
+  }
+  [[deprecated("use GetFixedLandmarks (ITK's Fixed/Moving vocabulary); removed after 0.2")]] const LandmarkContainer &
+  GetSourceLandmarks() const
+  {
+    return m_FixedLandmarks;
+  }
+  [[deprecated("use GetMovingLandmarks (ITK's Fixed/Moving vocabulary); removed after 0.2")]] const LandmarkContainer &
   GetTargetLandmarks() const
   {
-    return m_TargetLandmarks;
+    return m_MovingLandmarks;
   }
 
   /** Kernel (default: thin-plate spline r^2 log r), safety factor, iteration limit, rerouting, observer, an extra
@@ -98,8 +126,8 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  LandmarkContainer m_SourceLandmarks;
-  LandmarkContainer m_TargetLandmarks;
+  LandmarkContainer m_FixedLandmarks;
+  LandmarkContainer m_MovingLandmarks;
   OptionsType m_Options;
   ResultType m_Result;
   double m_Tolerance{ 0.0 };

@@ -20,17 +20,17 @@ FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::FoldoverFreeLandmar
 
 template <typename TInputMesh, typename TOutputMesh>
 void
-FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::SetSourceLandmarks(const LandmarkContainer & landmarks)
+FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::SetFixedLandmarks(const LandmarkContainer & landmarks)
 {
-  m_SourceLandmarks = landmarks;
+  m_FixedLandmarks = landmarks;
   this->Modified();
 }
 
 template <typename TInputMesh, typename TOutputMesh>
 void
-FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::SetTargetLandmarks(const LandmarkContainer & landmarks)
+FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::SetMovingLandmarks(const LandmarkContainer & landmarks)
 {
-  m_TargetLandmarks = landmarks;
+  m_MovingLandmarks = landmarks;
   this->Modified();
 }
 
@@ -52,10 +52,10 @@ FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::GenerateData()
   {
     itkExceptionMacro(<< "Missing input mesh");
   }
-  if (m_SourceLandmarks.size() != m_TargetLandmarks.size())
+  if (m_FixedLandmarks.size() != m_MovingLandmarks.size())
   {
-    itkExceptionMacro(<< m_SourceLandmarks.size() << " source landmarks but " << m_TargetLandmarks.size()
-                      << " target landmarks");
+    itkExceptionMacro(<< m_FixedLandmarks.size() << " fixed landmarks but " << m_MovingLandmarks.size()
+                      << " moving landmarks");
   }
   std::vector<typename InputMeshType::PointIdentifier> identifiers;
   foldfree::TetrahedralMesh mesh = ITKMeshToTetrahedralMesh(input, &identifiers);
@@ -63,14 +63,15 @@ FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::GenerateData()
   {
     itkExceptionMacro(<< "The input mesh has no tetrahedron cells");
   }
-  foldfree::PointMatrix<3> source(static_cast<Eigen::Index>(m_SourceLandmarks.size()), 3);
-  foldfree::PointMatrix<3> target(static_cast<Eigen::Index>(m_TargetLandmarks.size()), 3);
-  for (std::size_t k = 0; k < m_SourceLandmarks.size(); ++k)
+  // DeformTetrahedralMesh's source and target are ITK's fixed and moving landmarks.
+  foldfree::PointMatrix<3> fixed(static_cast<Eigen::Index>(m_FixedLandmarks.size()), 3);
+  foldfree::PointMatrix<3> moving(static_cast<Eigen::Index>(m_MovingLandmarks.size()), 3);
+  for (std::size_t k = 0; k < m_FixedLandmarks.size(); ++k)
   {
     for (unsigned int d = 0; d < 3; ++d)
     {
-      source(Eigen::Index(k), d) = m_SourceLandmarks[k][d];
-      target(Eigen::Index(k), d) = m_TargetLandmarks[k][d];
+      fixed(Eigen::Index(k), d) = m_FixedLandmarks[k][d];
+      moving(Eigen::Index(k), d) = m_MovingLandmarks[k][d];
     }
   }
 
@@ -82,9 +83,9 @@ FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::GenerateData()
   m_Tolerance = options.Tolerance;
   // Progress: the residual falls from its start to the tolerance, on a log scale (see the image filter).
   double initialResidual = 0.0;
-  for (Eigen::Index k = 0; k < source.rows(); ++k)
+  for (Eigen::Index k = 0; k < fixed.rows(); ++k)
   {
-    initialResidual = std::max(initialResidual, (target.row(k) - source.row(k)).norm());
+    initialResidual = std::max(initialResidual, (moving.row(k) - fixed.row(k)).norm());
   }
   const auto userObserver = options.Observer;
   const double tolerance = options.Tolerance;
@@ -100,7 +101,7 @@ FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::GenerateData()
   this->UpdateProgress(0.0f);
   try
   {
-    m_Result = foldfree::DeformTetrahedralMesh(mesh, source, target, options);
+    m_Result = foldfree::DeformTetrahedralMesh(mesh, fixed, moving, options);
   }
   catch (const foldfree::InputError & error)
   {
@@ -142,14 +143,41 @@ void
 FoldoverFreeLandmarkWarpMeshFilter<TInputMesh, TOutputMesh>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "Landmarks: " << m_SourceLandmarks.size() << "\n";
-  os << indent << "Kernel: " << m_Options.Kernel.Describe() << "\n";
-  os << indent << "Tolerance: " << m_Options.Tolerance << (m_Options.Tolerance > 0 ? "" : " (1e-3 mean edge length)")
+  os << indent << "FixedLandmarks: " << m_FixedLandmarks.size() << "\n";
+  os << indent << "MovingLandmarks: " << m_MovingLandmarks.size() << "\n";
+  os << indent << "Options:\n";
+  const Indent next = indent.GetNextIndent();
+  os << next << "Kernel: " << m_Options.Kernel.Describe() << "\n";
+  os << next << "Tolerance: " << m_Options.Tolerance << (m_Options.Tolerance > 0 ? "" : " (1e-3 mean edge length)")
      << "\n";
-  os << indent << "SafetyFactor: " << m_Options.SafetyFactor << "\n";
-  os << indent << "MaximumIterations: " << m_Options.MaximumIterations << "\n";
-  os << indent << "InvertedTetrahedra (last update): " << m_Result.InvertedTetrahedra << "\n";
-  os << indent << "MinimumVolumeRatio (last update): " << m_Result.MinimumVolumeRatio << "\n";
+  os << next << "SafetyFactor: " << m_Options.SafetyFactor << "\n";
+  os << next << "MaximumIterations: " << m_Options.MaximumIterations << "\n";
+  os << next << "RerouteCrossingPaths: " << (m_Options.RerouteCrossingPaths ? "On" : "Off") << " (crossing fraction "
+     << m_Options.CrossingFraction << ")\n";
+  os << next << "Stall: step length " << m_Options.StallStepLength << " for " << m_Options.StallIterations
+     << " iterations\n";
+  os << next << "StepLimiter: " << (m_Options.StepLimiter ? "set" : "(none)") << "\n";
+  os << next << "Observer: " << (m_Options.Observer ? "set" : "(none)") << "\n";
+  os << indent << "Tolerance (last update): " << m_Tolerance << "\n";
+  const auto & deformation = m_Result.Deformation;
+  os << indent << "Result (last update): " << deformation.Iterations.size() << " iterations, converged "
+     << (deformation.Converged ? "yes" : "no") << ", residual " << deformation.Residual << ", rerouted pairs "
+     << deformation.ReroutedPairs << (deformation.StopReason.empty() ? "" : " (" + deformation.StopReason + ")")
+     << "\n";
+  os << next << "InvertedTetrahedra: " << m_Result.InvertedTetrahedra << "\n";
+  os << next << "VolumeRatio: min " << m_Result.MinimumVolumeRatio << ", max " << m_Result.MaximumVolumeRatio
+     << " over " << m_Result.VolumeRatios.size() << " tetrahedra\n";
+  os << next << "Per-tetrahedron check: " << m_Result.LimitedSteps << " limited steps, " << m_Result.Halvings
+     << " halvings\n";
+  os << indent << "Transform: ";
+  if (m_Transform)
+  {
+    os << m_Transform->GetNameOfClass() << " (" << m_Transform.GetPointer() << ")\n";
+  }
+  else
+  {
+    os << "(none)\n";
+  }
 }
 
 } // namespace itk

@@ -58,7 +58,7 @@ BoxMesh()
 // The eight corners of the cube [10, 30]^3 inside the box, held, and its centre moved by (3, -2, 2.5): a smooth
 // bump, far from the corners (17 units) compared with the move (4.4), that a few iterations reach.
 void
-BoxLandmarks(std::vector<PointType> & source, std::vector<PointType> & target)
+BoxLandmarks(std::vector<PointType> & fixed, std::vector<PointType> & moving)
 {
   for (int k = 0; k < 8; ++k)
   {
@@ -67,8 +67,8 @@ BoxLandmarks(std::vector<PointType> & source, std::vector<PointType> & target)
     {
       p[d] = (k >> d) & 1 ? 30.0 : 10.0;
     }
-    source.push_back(p);
-    target.push_back(p);
+    fixed.push_back(p);
+    moving.push_back(p);
   }
   PointType centre;
   centre.Fill(20.0);
@@ -76,8 +76,8 @@ BoxLandmarks(std::vector<PointType> & source, std::vector<PointType> & target)
   moved[0] += 3.0;
   moved[1] -= 2.0;
   moved[2] += 2.5;
-  source.push_back(centre);
-  target.push_back(moved);
+  fixed.push_back(centre);
+  moving.push_back(moved);
 }
 
 // Counts the ProgressEvents of a process object and records its progress at each.
@@ -243,15 +243,15 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, MatchesDeformTetrahedralMesh)
 {
   const TetrahedralMesh & mesh = BoxMesh();
   const MeshType::Pointer input = itk::TetrahedralMeshToITKMesh<MeshType>(mesh);
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
   const FoldoverFreeDeformationOptions options = BoxOptions();
 
   auto filter = FilterType::New();
   filter->SetInput(input);
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   filter->SetOptions(options);
   const auto counter = ProgressCounter::New();
   filter->AddObserver(itk::ProgressEvent(), counter);
@@ -259,7 +259,7 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, MatchesDeformTetrahedralMesh)
   const MeshType * output = filter->GetOutput();
 
   const TetrahedralMeshDeformationResult reference =
-    DeformTetrahedralMesh(mesh, ToMatrix(source), ToMatrix(target), options);
+    DeformTetrahedralMesh(mesh, ToMatrix(fixed), ToMatrix(moving), options);
   ASSERT_EQ(output->GetNumberOfPoints(), static_cast<std::size_t>(mesh.Vertices.rows()));
   EXPECT_LE(LargestPointDifference(output, reference.Deformation.Positions), 1e-12);
   EXPECT_GT((reference.Deformation.Positions - mesh.Vertices).cwiseAbs().maxCoeff(), 1.0) << "nothing moved";
@@ -280,9 +280,9 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, MatchesDeformTetrahedralMesh)
 
   FilterType::TransformType * transform = filter->GetModifiableTransform();
   ASSERT_NE(transform, nullptr);
-  for (std::size_t k = 0; k < source.size(); ++k)
+  for (std::size_t k = 0; k < fixed.size(); ++k)
   {
-    EXPECT_LT(transform->TransformPoint(source[k]).EuclideanDistanceTo(target[k]), options.Tolerance) << k;
+    EXPECT_LT(transform->TransformPoint(fixed[k]).EuclideanDistanceTo(moving[k]), options.Tolerance) << k;
   }
   // The transform maps the input's points onto the output's.
   for (MeshType::PointIdentifier v = 0; v < input->GetNumberOfPoints(); v += 97)
@@ -298,20 +298,89 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, MatchesDeformTetrahedralMesh)
   EXPECT_EQ(progress.back(), 1.0f);
   EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
 
+  // The const interface is enough to read everything back.
+  const FilterType & constFilter = *filter;
+  EXPECT_EQ(constFilter.GetFixedLandmarks().size(), fixed.size());
+  EXPECT_EQ(constFilter.GetMovingLandmarks().size(), moving.size());
+  EXPECT_EQ(constFilter.GetTransform(), transform);
+
+  // PrintSelf shows the landmarks, the options, the last result and the transform.
   std::ostringstream printed;
   filter->Print(printed);
-  EXPECT_NE(printed.str().find("Landmarks: 9"), std::string::npos) << printed.str();
+  for (const char * expected : { "FixedLandmarks: 9",
+                                 "MovingLandmarks: 9",
+                                 "Kernel: ",
+                                 "SafetyFactor: 0.9",
+                                 "RerouteCrossingPaths: On",
+                                 "converged yes",
+                                 "InvertedTetrahedra: 0",
+                                 "Transform: FoldoverFreeRBFTransform" })
+  {
+    EXPECT_NE(printed.str().find(expected), std::string::npos) << expected << " in\n" << printed.str();
+  }
+}
+
+// Before 0.2 the landmarks were "source" and "target"; those setters and getters stay for one release as deprecated
+// aliases of the fixed and moving ones, and must give the same deformation.
+TEST(FoldoverFreeLandmarkWarpMeshFilter, DeprecatedSourceTargetSpellingsForwardToFixedMoving)
+{
+  const MeshType::Pointer input = itk::TetrahedralMeshToITKMesh<MeshType>(BoxMesh());
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
+
+  auto current = FilterType::New();
+  current->SetInput(input);
+  current->SetFixedLandmarks(fixed);
+  current->SetMovingLandmarks(moving);
+  current->SetOptions(BoxOptions());
+  ASSERT_NO_THROW(current->Update());
+
+  auto deprecated = FilterType::New();
+  deprecated->SetInput(input);
+  deprecated->SetOptions(BoxOptions());
+  const itk::ModifiedTimeType before = deprecated->GetMTime();
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  deprecated->SetSourceLandmarks(fixed);
+  deprecated->SetTargetLandmarks(moving);
+  const std::vector<PointType> & source = deprecated->GetSourceLandmarks();
+  const std::vector<PointType> & target = deprecated->GetTargetLandmarks();
+#pragma GCC diagnostic pop
+  EXPECT_GT(deprecated->GetMTime(), before) << "the deprecated setters must mark the filter modified";
+  // The old getters return the very containers the new ones do.
+  EXPECT_EQ(&source, &deprecated->GetFixedLandmarks());
+  EXPECT_EQ(&target, &deprecated->GetMovingLandmarks());
+  EXPECT_EQ(deprecated->GetFixedLandmarks(), fixed);
+  EXPECT_EQ(deprecated->GetMovingLandmarks(), moving);
+  ASSERT_NO_THROW(deprecated->Update());
+
+  // Same inputs, same deterministic iteration: the same points.
+  const MeshType * expected = current->GetOutput();
+  const MeshType * output = deprecated->GetOutput();
+  ASSERT_EQ(output->GetNumberOfPoints(), expected->GetNumberOfPoints());
+  PointMatrix<3> expectedPositions(static_cast<Eigen::Index>(expected->GetNumberOfPoints()), 3);
+  for (Eigen::Index v = 0; v < expectedPositions.rows(); ++v)
+  {
+    const PointType p = expected->GetPoint(static_cast<MeshType::PointIdentifier>(v));
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      expectedPositions(v, d) = p[d];
+    }
+  }
+  EXPECT_GT((expectedPositions - BoxMesh().Vertices).cwiseAbs().maxCoeff(), 1.0) << "nothing moved";
+  EXPECT_EQ(LargestPointDifference(output, expectedPositions), 0.0);
 }
 
 TEST(FoldoverFreeLandmarkWarpMeshFilter, DefaultToleranceIsAThousandthOfTheMeanEdge)
 {
   auto filter = FilterType::New();
   filter->SetInput(itk::TetrahedralMeshToITKMesh<MeshType>(BoxMesh()));
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   filter->Update();
   EXPECT_DOUBLE_EQ(filter->GetTolerance(), 1e-3 * MeanEdgeLength(BoxMesh()));
   EXPECT_LT(filter->GetResult().Deformation.Residual, filter->GetTolerance());
@@ -333,13 +402,13 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, CarriesTriangleCellsAlong)
     }
     input->SetCell(first + static_cast<MeshType::CellIdentifier>(t), cell);
   }
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
   auto filter = FilterType::New();
   filter->SetInput(input);
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   filter->SetOptions(BoxOptions());
   ASSERT_NO_THROW(filter->Update());
   const MeshType * output = filter->GetOutput();
@@ -357,7 +426,7 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, CarriesTriangleCellsAlong)
   }
   // The triangles change nothing: the same deformation as without them.
   const TetrahedralMeshDeformationResult reference =
-    DeformTetrahedralMesh(mesh, ToMatrix(source), ToMatrix(target), BoxOptions());
+    DeformTetrahedralMesh(mesh, ToMatrix(fixed), ToMatrix(moving), BoxOptions());
   EXPECT_LE(LargestPointDifference(output, reference.Deformation.Positions), 1e-12);
   EXPECT_EQ(filter->GetResult().InvertedTetrahedra, 0);
 }
@@ -386,20 +455,20 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, KeepsNonContiguousPointIdentifiers)
     }
     input->SetCell(static_cast<DynamicMeshType::CellIdentifier>(t), cell);
   }
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
   auto filter = itk::FoldoverFreeLandmarkWarpMeshFilter<DynamicMeshType>::New();
   filter->SetInput(input);
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   filter->SetOptions(BoxOptions());
   ASSERT_NO_THROW(filter->Update());
   const DynamicMeshType * output = filter->GetOutput();
   // The output has the input's points, under the input's identifiers, and no others.
   EXPECT_EQ(output->GetNumberOfPoints(), input->GetNumberOfPoints());
   const TetrahedralMeshDeformationResult reference =
-    DeformTetrahedralMesh(mesh, ToMatrix(source), ToMatrix(target), BoxOptions());
+    DeformTetrahedralMesh(mesh, ToMatrix(fixed), ToMatrix(moving), BoxOptions());
   for (Eigen::Index v = 0; v < mesh.Vertices.rows(); ++v)
   {
     DynamicMeshType::PointType p;
@@ -413,27 +482,37 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, KeepsNonContiguousPointIdentifiers)
 
 TEST(FoldoverFreeLandmarkWarpMeshFilter, RejectsMismatchedLandmarkCounts)
 {
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
-  target.pop_back();
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
+  moving.pop_back();
   auto filter = FilterType::New();
   filter->SetInput(itk::TetrahedralMeshToITKMesh<MeshType>(BoxMesh()));
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
-  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
+  try
+  {
+    filter->Update();
+    ADD_FAILURE() << "8 moving landmarks for 9 fixed ones were accepted";
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    // ITK's vocabulary, both counts.
+    const std::string message = error.GetDescription();
+    EXPECT_NE(message.find("9 fixed landmarks but 8 moving landmarks"), std::string::npos) << message;
+  }
 }
 
 TEST(FoldoverFreeLandmarkWarpMeshFilter, RejectsCoincidentLandmarksWithAnITKException)
 {
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
-  source[3] = source[5];
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
+  fixed[3] = fixed[5];
   auto filter = FilterType::New();
   filter->SetInput(itk::TetrahedralMeshToITKMesh<MeshType>(BoxMesh()));
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
 }
 
@@ -448,13 +527,13 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, RejectsAHexahedronCell)
   }
   const auto hexahedron = static_cast<MeshType::CellIdentifier>(BoxMesh().Tetrahedra.rows());
   input->SetCell(hexahedron, cell);
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
   auto filter = FilterType::New();
   filter->SetInput(input);
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   try
   {
     filter->Update();
@@ -476,12 +555,12 @@ TEST(FoldoverFreeLandmarkWarpMeshFilter, RejectsAMeshWithoutTetrahedra)
   {
     input->SetPoint(static_cast<MeshType::PointIdentifier>(v), PointType(box.Vertices.row(v).data()));
   }
-  std::vector<PointType> source;
-  std::vector<PointType> target;
-  BoxLandmarks(source, target);
+  std::vector<PointType> fixed;
+  std::vector<PointType> moving;
+  BoxLandmarks(fixed, moving);
   auto filter = FilterType::New();
   filter->SetInput(input);
-  filter->SetSourceLandmarks(source);
-  filter->SetTargetLandmarks(target);
+  filter->SetFixedLandmarks(fixed);
+  filter->SetMovingLandmarks(moving);
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
 }
