@@ -241,6 +241,13 @@ CheckSTLFile(const std::string & path)
   std::getline(file, line);
   std::string first;
   std::istringstream(line) >> first;
+  const auto holdsNUL = [](const std::string & text) { return text.find('\0') != std::string::npos; };
+  if (LowerCase(first) == "solid" && holdsNUL(line))
+  {
+    // vtkSTLReader would fail the ASCII parse and fall back to binary with the count at byte 80 (a fuzzed 125-byte
+    // file asked for 11 GB).
+    throw InputError(path + " line 1: a NUL byte in an ASCII STL file (a binary STL must not begin with 'solid')");
+  }
   if (LowerCase(first) != "solid")
   {
     if (!counted)
@@ -263,6 +270,7 @@ CheckSTLFile(const std::string & path)
   };
   Expect expected = Expect::FacetOrEndSolid;
   int vertices = 0;
+  std::size_t facets = 0;
   std::size_t number = 1;
   const auto fail = [&](const std::string & message)
   { throw InputError(path + " line " + std::to_string(number) + ": " + message); };
@@ -324,6 +332,7 @@ CheckSTLFile(const std::string & path)
           fail("expected 'facet normal NX NY NZ' or 'endsolid', found '" + keyword.substr(0, 40) + "'");
         }
         numbers(words, 3, "facet normal");
+        ++facets;
         expected = Expect::OuterLoop;
         break;
       case Expect::OuterLoop:
@@ -361,6 +370,11 @@ CheckSTLFile(const std::string & path)
   if (expected != Expect::SolidOrEnd)
   {
     throw InputError(path + ": the ASCII STL ends before its 'endsolid' (truncated?)");
+  }
+  if (facets == 0)
+  {
+    // Also what VTK's ASCII parser refuses before it falls back to reading the file as binary.
+    throw InputError(path + ": the ASCII STL holds no facet");
   }
 }
 

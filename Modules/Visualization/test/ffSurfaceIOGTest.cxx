@@ -498,6 +498,12 @@ TEST(SurfaceIO, RefusesMalformedPLYAndSTLThatCrashedVTK)
   const float triangle[12] = { 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0 };
   solid += std::string(reinterpret_cast<const char *>(triangle), sizeof(triangle)) + std::string(2, '\0');
   EXPECT_EQ(foldfree::ReadSurface(WriteFile(folder / "solid.stl", solid)).Triangles.rows(), 1);
+  // The fuzzers' finding (CI, 2026-12-22): NUL bytes on the 'solid' line and no facet passed the grammar, and
+  // vtkSTLReader, failing its ASCII parse, read the file as binary and asked for 11 GB.
+  std::string nul = "solid t#" + std::string(76, '_') + "T" + std::string(7, '\0') + " 0NSt6locale5endfacet\n";
+  nul += "endsolid t\n";
+  ExpectReadError(WriteFile(folder / "nul.stl", nul), { "line 1", "NUL byte" });
+  ExpectReadError(WriteFile(folder / "empty.stl", "solid t\nendsolid t\n"), { "holds no facet" });
 }
 
 // Files from other systems: vtkOBJReader dropped the first vertex after a byte order mark, and OFF refused it.
