@@ -5,6 +5,7 @@ add_library(FoldFree::Testing ALIAS FoldFreeTesting)
 target_include_directories(FoldFreeTesting INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(FoldFreeTesting INTERFACE
   FOLDFREE_DATA_DIR="${PROJECT_SOURCE_DIR}/Data"
+  FOLDFREE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FOLDFREE_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
 

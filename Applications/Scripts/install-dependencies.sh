@@ -7,6 +7,8 @@ set -euo pipefail
 packages=(
   # toolchain
   cmake ninja-build g++ ccache pkg-config clang-format python3
+  # the report schema's validator in the tests (Testing/validate-report.py); dpkg-dev for cpack -G DEB's dependency scan
+  python3-jsonschema dpkg-dev file
   # Core and the command line
   libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   # tests and benchmarks; clang with its sanitizer and libFuzzer runtimes for the sanitizer stage (Testing/Sanitizers)

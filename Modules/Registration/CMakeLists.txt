@@ -1,8 +1,7 @@
 # FoldFreeRegistration: see module.cmake. The ITK classes are templates in include/ (.h + .hxx); the library holds
-# the parts that are not templates on ITK types: landmark files and the JSON transform file.
+# the parts that are not templates on ITK types: the map as an ITK transform's FixedParameters. (The landmark files
+# and the JSON transform file are Core's: an Eigen-only user reads them without ITK.)
 add_library(FoldFreeRegistration
-  src/ffLandmarkFileIO.cxx
-  src/ffCompositeMapJSON.cxx
   src/ffCompositeMapParameters.cxx)
 add_library(FoldFree::Registration ALIAS FoldFreeRegistration)
 target_include_directories(FoldFreeRegistration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

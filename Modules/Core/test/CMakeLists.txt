@@ -12,4 +12,7 @@ foldfree_add_gtest_driver(Core
     ffDigitalDiffeomorphismGTest.cxx
     ffCellCertificateGTest.cxx
     ffImageFileChecksGTest.cxx
+    ffLandmarkFileIOGTest.cxx
+    ffCompositeMapJSONGTest.cxx
+    ffReportJSONGTest.cxx
   LIBRARIES FoldFree::Core ZLIB::ZLIB)

@@ -1,7 +1,4 @@
 # Split into drivers so that each part relinks alone; the files without ITK compile in seconds.
-foldfree_add_gtest_driver(Registration NAME Files
-  SOURCES ffLandmarkFileIOGTest.cxx ffCompositeMapJSONGTest.cxx
-  LIBRARIES FoldFree::Registration)
 foldfree_add_gtest_driver(Registration NAME JacobianAnalysis
   SOURCES itkDisplacementFieldJacobianAnalysisGTest.cxx
   LIBRARIES FoldFree::Registration)
