@@ -3,7 +3,13 @@
 add_library(FoldFreeTesting INTERFACE)
 add_library(FoldFree::Testing ALIAS FoldFreeTesting)
 target_include_directories(FoldFreeTesting INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The report validator runs under Debian's interpreter, which has python3-jsonschema (a python3 earlier on PATH may not).
+find_program(FOLDFREE_TEST_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FOLDFREE_TEST_PYTHON)
+  find_program(FOLDFREE_TEST_PYTHON python3 REQUIRED)
+endif()
 target_compile_definitions(FoldFreeTesting INTERFACE
+  FOLDFREE_TEST_PYTHON="${FOLDFREE_TEST_PYTHON}"
   FOLDFREE_DATA_DIR="${PROJECT_SOURCE_DIR}/Data"
   FOLDFREE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FOLDFREE_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/Testing/Temporary")

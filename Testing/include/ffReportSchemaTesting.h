@@ -16,7 +16,8 @@ namespace foldfree::testing
 inline std::string
 ReportSchemaViolations(const std::string & path)
 {
-  const std::string command = "python3 '" FOLDFREE_SOURCE_DIR "/Testing/validate-report.py' '" + path + "' 2>&1";
+  const std::string command =
+    "'" FOLDFREE_TEST_PYTHON "' '" FOLDFREE_SOURCE_DIR "/Testing/validate-report.py' '" + path + "' 2>&1";
   std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(command.c_str(), "r"), pclose);
   if (!pipe)
   {
