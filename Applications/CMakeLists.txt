@@ -65,13 +65,17 @@ target_compile_definitions(FoldFreeApplications PRIVATE
   FOLDFREE_VERSION="${PROJECT_VERSION}"
   FOLDFREE_MODULES="${foldfreeModuleList}"
   FOLDFREE_CMAKE_VERSION="${CMAKE_VERSION}"
-  FOLDFREE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  FOLDFREE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/Data")
+  FOLDFREE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 foldfree_target_defaults(FoldFreeApplications)
 
 add_executable(foldfree src/ffMain.cxx)
 target_link_libraries(foldfree PRIVATE FoldFreeApplications)
 foldfree_target_defaults(foldfree)
+install(TARGETS foldfree RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+# The command finds its data at ../share/foldfree from itself (ffVersion.cxx DataDirectory): in the build tree a link
+# to the checkout's Data, installed a copy (CMake/FoldFreePackaging.cmake).
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/Data ${PROJECT_BINARY_DIR}/share/foldfree SYMBOLIC)
 
 if(BUILD_TESTING)
   add_subdirectory(test)

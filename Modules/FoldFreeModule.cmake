@@ -16,22 +16,7 @@ set(FOLDFREE_MODULE_ORDER
     ShapeDeformation
     MeshProcessing)
 
-# Debian package that provides each external dependency; used in the message when one is missing.
-set(FOLDFREE_EXTERNAL_PACKAGE_Eigen3 "libeigen3-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_TBB "libtbb-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_GTest "libgtest-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_ITK "libinsighttoolkit5-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_VTK "libvtk9-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_OpenVDB "libopenvdb-dev libboost-iostreams-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_TetGen "libtet1.5-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_CLI11 "libcli11-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_nlohmann_json "nlohmann-json3-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_Spectra "libspectra-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_maxflow "libmaxflow-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_nanoflann "libnanoflann-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_CHOLMOD "libsuitesparse-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_benchmark "libbenchmark-dev")
-set(FOLDFREE_EXTERNAL_PACKAGE_CGAL "libcgal-dev")
+include(${CMAKE_CURRENT_LIST_DIR}/FoldFreeFindExternal.cmake)
 
 #[[
 foldfree_module(<Name>
@@ -69,133 +54,6 @@ function(foldfree_module name)
   set_property(GLOBAL APPEND PROPERTY FOLDFREE_COMPONENTS_VTK ${arg_COMPONENTS_VTK})
 endfunction()
 
-# Fails the configuration with what is missing, which Debian package brings it, and how to go without it.
-function(foldfree_missing_external module external detail)
-  set(package "${FOLDFREE_EXTERNAL_PACKAGE_${external}}")
-  message(FATAL_ERROR
-    "FoldFree module ${module} needs ${external}${detail}, which was not found.\n"
-    "  Install it: apt-get install ${package}   (or run Applications/Scripts/install-dependencies.sh)\n"
-    "  or configure without the module: -DFOLDFREE_MODULE_${module}=OFF")
-endfunction()
-
-# Finds one external dependency once, for the first module that asks; `module` only names it in errors.
-macro(foldfree_find_external module external)
-  if(NOT FOLDFREE_FOUND_${external})
-    if("${external}" STREQUAL "Eigen3")
-      find_package(Eigen3 3.4 QUIET NO_MODULE)
-      set(_found ${Eigen3_FOUND})
-      set(_detail " 3.4")
-    elseif("${external}" STREQUAL "TBB")
-      find_package(TBB QUIET CONFIG)
-      set(_found ${TBB_FOUND})
-      set(_detail "")
-    elseif("${external}" STREQUAL "GTest")
-      find_package(GTest QUIET CONFIG)
-      set(_found ${GTest_FOUND})
-      set(_detail "")
-    elseif("${external}" STREQUAL "ITK")
-      get_property(_components GLOBAL PROPERTY FOLDFREE_COMPONENTS_ITK)
-      list(REMOVE_DUPLICATES _components)
-      find_package(ITK 5.2 QUIET COMPONENTS ${_components})
-      set(_found ${ITK_FOUND})
-      set(_detail " 5.2 (components ${_components})")
-      if(_found)
-        # UseITK registers the IO factories as a directory property; without it image readers fail at run time.
-        include(${ITK_USE_FILE})
-      endif()
-    elseif("${external}" STREQUAL "VTK")
-      get_property(_components GLOBAL PROPERTY FOLDFREE_COMPONENTS_VTK)
-      list(REMOVE_DUPLICATES _components)
-      find_package(VTK 9.1 QUIET COMPONENTS ${_components})
-      set(_found ${VTK_FOUND})
-      set(_detail " 9.1 (components ${_components})")
-    elseif("${external}" STREQUAL "OpenVDB")
-      # Debian ships FindOpenVDB.cmake in the multiarch cmake/OpenVDB folder, not on CMake's default path.
-      file(GLOB _openvdbModuleDirs "/usr/lib/*/cmake/OpenVDB" "/usr/lib/cmake/OpenVDB")
-      list(APPEND CMAKE_MODULE_PATH ${_openvdbModuleDirs})
-      find_package(OpenVDB QUIET)
-      set(_found ${OpenVDB_FOUND})
-      set(_detail " 10")
-    elseif("${external}" STREQUAL "TetGen")
-      # TetGen has no CMake configuration.
-      find_path(TETGEN_INCLUDE_DIR tetgen.h)
-      find_library(TETGEN_LIBRARY NAMES tet)
-      if(TETGEN_INCLUDE_DIR AND TETGEN_LIBRARY AND NOT TARGET TetGen::TetGen)
-        add_library(TetGen::TetGen UNKNOWN IMPORTED)
-        set_target_properties(TetGen::TetGen PROPERTIES IMPORTED_LOCATION "${TETGEN_LIBRARY}"
-          INTERFACE_INCLUDE_DIRECTORIES "${TETGEN_INCLUDE_DIR}" INTERFACE_COMPILE_DEFINITIONS TETLIBRARY)
-      endif()
-      if(TARGET TetGen::TetGen)
-        set(_found TRUE)
-      else()
-        set(_found FALSE)
-      endif()
-      set(_detail " 1.5")
-    elseif("${external}" STREQUAL "CLI11")
-      find_package(CLI11 QUIET CONFIG)
-      set(_found ${CLI11_FOUND})
-      set(_detail "")
-    elseif("${external}" STREQUAL "nlohmann_json")
-      find_package(nlohmann_json 3 QUIET CONFIG)
-      set(_found ${nlohmann_json_FOUND})
-      set(_detail " 3")
-    elseif("${external}" STREQUAL "Spectra")
-      find_package(Spectra QUIET CONFIG)
-      set(_found ${Spectra_FOUND})
-      set(_detail "")
-    elseif("${external}" STREQUAL "nanoflann")
-      # Header-only; Debian's libnanoflann-dev ships nanoflannConfig.cmake (target nanoflann::nanoflann).
-      find_package(nanoflann QUIET CONFIG)
-      set(_found ${nanoflann_FOUND})
-      set(_detail "")
-    elseif("${external}" STREQUAL "CHOLMOD")
-      # SuiteSparse 5 on Debian has no CMake configuration; Eigen's CholmodSupport includes <cholmod.h>.
-      find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
-      find_library(CHOLMOD_LIBRARY NAMES cholmod)
-      if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND NOT TARGET SuiteSparse::CHOLMOD)
-        add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
-        set_target_properties(SuiteSparse::CHOLMOD PROPERTIES IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
-          INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
-      endif()
-      if(TARGET SuiteSparse::CHOLMOD)
-        set(_found TRUE)
-      else()
-        set(_found FALSE)
-      endif()
-      set(_detail "")
-    elseif("${external}" STREQUAL "maxflow")
-      # Debian's libmaxflow-dev (Boykov-Kolmogorov 3.0) has a pkg-config file but no CMake configuration.
-      find_path(MAXFLOW_INCLUDE_DIR maxflow.h PATH_SUFFIXES maxflow-3.0)
-      find_library(MAXFLOW_LIBRARY NAMES maxflow)
-      if(MAXFLOW_INCLUDE_DIR AND MAXFLOW_LIBRARY AND NOT TARGET maxflow::maxflow)
-        add_library(maxflow::maxflow UNKNOWN IMPORTED)
-        set_target_properties(maxflow::maxflow PROPERTIES IMPORTED_LOCATION "${MAXFLOW_LIBRARY}"
-          INTERFACE_INCLUDE_DIRECTORIES "${MAXFLOW_INCLUDE_DIR}")
-      endif()
-      if(TARGET maxflow::maxflow)
-        set(_found TRUE)
-      else()
-        set(_found FALSE)
-      endif()
-      set(_detail " 3.0")
-    elseif("${external}" STREQUAL "CGAL")
-      # Header-only CGAL 5.5 (its CGALConfig.cmake defines CGAL::CGAL with GMP/MPFR).
-      find_package(CGAL QUIET CONFIG)
-      set(_found ${CGAL_FOUND})
-      set(_detail " ${CGAL_VERSION}")
-    elseif("${external}" STREQUAL "benchmark")
-      find_package(benchmark QUIET CONFIG)
-      set(_found ${benchmark_FOUND})
-      set(_detail "")
-    else()
-      message(FATAL_ERROR "foldfree_find_external: no rule to find '${external}' (asked by module ${module})")
-    endif()
-    if(NOT _found)
-      foldfree_missing_external(${module} ${external} "${_detail}")
-    endif()
-    set(FOLDFREE_FOUND_${external} TRUE)
-  endif()
-endmacro()
 
 # Phase 1 -> 2: checks the options against the declared dependencies, finds every external package the
 # enabled modules need (ITK first, in this directory scope, so that ITK_USE_FILE applies to all modules) and
@@ -240,18 +98,19 @@ function(foldfree_target_defaults target)
 endfunction()
 
 #[[
-foldfree_add_gtest_driver(<Module> [NAME <Part>] [NEEDS_DISPLAY] SOURCES <files> [LIBRARIES <targets>])
+foldfree_add_gtest_driver(<Module> [NAME <Part>] [NEEDS_DISPLAY] [SLOW <regex>] SOURCES <files> [LIBRARIES <targets>])
 
 A GoogleTest driver FoldFree<Module><Part>GTestDriver, every test registered with CTest under the module's label
 so that `ctest -L <Module>` runs them. A module whose tests include heavy headers (ITK) splits them into parts, so
 that one part is rebuilt without the others.
+SLOW: a regular expression; the tests whose names match it also get the label `slow` (`ctest -LE slow` leaves them out).
 NEEDS_DISPLAY: the tests render offscreen, which needs an X display here; they run under xvfb-run where it is
 installed (Testing/xvfb-run-test.sh, as the driver's emulator, which gtest_discover_tests honours), one at a time
 (RESOURCE_LOCK xvfb: two xvfb-run started at once can pick the same server number). (gtest_discover_tests writes property values into its generated file
 unquoted, so a test gets one label here; end-to-end tests of the command add their own.)
 #]]
 function(foldfree_add_gtest_driver module)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "NEEDS_DISPLAY" "NAME" "SOURCES;LIBRARIES")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "NEEDS_DISPLAY" "NAME;SLOW" "SOURCES;LIBRARIES")
   set(driver FoldFree${module}${arg_NAME}GTestDriver)
   add_executable(${driver} ${arg_SOURCES})
   foldfree_target_defaults(${driver})
@@ -266,4 +125,71 @@ function(foldfree_add_gtest_driver module)
   else()
     gtest_discover_tests(${driver} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${module})
   endif()
+  if(arg_SLOW)
+    # The tests whose names match SLOW (a regular expression) get the label `slow` too, so that `ctest -LE slow` is a
+    # quick loop. The discovered tests exist only when CTest reads the driver's generated file, so the labels are set
+    # by a file CTest includes after it.
+    set(labelFile ${CMAKE_CURRENT_BINARY_DIR}/${driver}_slow_labels.cmake)
+    set(template [=[
+foreach(_foldfreeTest IN LISTS @DRIVER@_TESTS)
+  if(_foldfreeTest MATCHES "@PATTERN@")
+    set_tests_properties("${_foldfreeTest}" PROPERTIES LABELS "@MODULE@;slow")
+  endif()
+endforeach()
+]=])
+    string(REPLACE "@DRIVER@" "${driver}" template "${template}")
+    string(REPLACE "@PATTERN@" "${arg_SLOW}" template "${template}")
+    string(REPLACE "@MODULE@" "${module}" template "${template}")
+    file(GENERATE OUTPUT ${labelFile} CONTENT "${template}")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labelFile})
+  endif()
+endfunction()
+
+#[[
+foldfree_install_module(<Name>)
+
+Installs the module's libraries (every FoldFree* library target its folder defines) into the export set
+FoldFree<Name>Targets (imported as FoldFree::<Target without the FoldFree prefix>, e.g. FoldFree::Registration), and
+its headers under include/FoldFree. The include directories of the build tree become $<BUILD_INTERFACE:...> and the
+installed tree's $<INSTALL_INTERFACE:include/FoldFree>, so the exported targets carry no path of this checkout.
+Called by the top-level CMakeLists.txt after the module's add_subdirectory.
+#]]
+function(foldfree_install_module name)
+  set(folder ${PROJECT_SOURCE_DIR}/Modules/${name})
+  get_property(targets DIRECTORY ${folder} PROPERTY BUILDSYSTEM_TARGETS)
+  set(libraries "")
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    if(target MATCHES "^FoldFree" AND type MATCHES "LIBRARY$")
+      list(APPEND libraries ${target})
+      get_target_property(includes ${target} INTERFACE_INCLUDE_DIRECTORIES)
+      if(includes)
+        set(rewritten "")
+        foreach(directory IN LISTS includes)
+          if(directory MATCHES "^\\$<" OR NOT IS_ABSOLUTE "${directory}")
+            list(APPEND rewritten "${directory}")
+          else()
+            list(APPEND rewritten "$<BUILD_INTERFACE:${directory}>")
+          endif()
+        endforeach()
+        list(APPEND rewritten "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoldFree>")
+        set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${rewritten}")
+      endif()
+      string(REGEX REPLACE "^FoldFree" "" exportName ${target})
+      set_target_properties(${target} PROPERTIES EXPORT_NAME ${exportName})
+    endif()
+  endforeach()
+  install(TARGETS ${libraries} EXPORT FoldFree${name}Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Runtime NAMELINK_COMPONENT Development
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+  install(EXPORT FoldFree${name}Targets NAMESPACE FoldFree:: DESTINATION ${FOLDFREE_INSTALL_CMAKEDIR}
+    COMPONENT Development)
+  if(EXISTS ${folder}/include)
+    install(DIRECTORY ${folder}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/FoldFree COMPONENT Development)
+  endif()
+  get_property(depends GLOBAL PROPERTY FOLDFREE_MODULE_${name}_DEPENDS)
+  get_property(external GLOBAL PROPERTY FOLDFREE_MODULE_${name}_EXTERNAL)
+  set_property(GLOBAL APPEND_STRING PROPERTY FOLDFREE_INSTALLED_MODULE_TABLE
+    "set(FoldFree_${name}_DEPENDS \"${depends}\")\nset(FoldFree_${name}_EXTERNAL \"${external}\")\n")
 endfunction()

@@ -7,6 +7,7 @@
 #include "ffLandmarkPairTable.h"
 #include "ffOneShotDeformation.h"
 #include "ffRegularGrid.h"
+#include "ffVersion.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -24,7 +25,7 @@ namespace
 {
 struct DemoSettings
 {
-  std::string Landmarks{ std::string(FOLDFREE_DEFAULT_DATA_DIR) + "/Landmarks/demo-swap-3d.csv" };
+  std::string Landmarks{ DataDirectory() + "/Landmarks/demo-swap-3d.csv" };
   int GridSize{ 41 };
   double Margin{ 10.0 };
   std::string Kernel{ "biharmonic" };

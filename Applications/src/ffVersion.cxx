@@ -5,7 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <tbb/version.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <sstream>
+#include <system_error>
 
 namespace foldfree
 {
@@ -34,6 +37,19 @@ ExtendedVersionString()
 #endif
        << "  built with CMake " << FOLDFREE_CMAKE_VERSION << ", " << FOLDFREE_BUILD_TYPE << "\n";
   return text.str();
+}
+
+std::string
+DataDirectory()
+{
+  namespace fs = std::filesystem;
+  if (const char * fromEnvironment = std::getenv("FOLDFREE_DATA_DIR"); fromEnvironment && *fromEnvironment)
+  {
+    return fromEnvironment;
+  }
+  std::error_code error;
+  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
+  return (executable.parent_path().parent_path() / "share" / "foldfree").lexically_normal().string();
 }
 
 } // namespace foldfree

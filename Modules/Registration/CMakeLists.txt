@@ -13,6 +13,13 @@ target_link_libraries(FoldFreeRegistration
 # break the one-definition rule if it did). ITK_USE_SYSTEM_EIGEN makes ITK's headers include the system Eigen, so
 # every translation unit sees one Eigen; ITK's compiled libraries do not expose Eigen types.
 target_compile_definitions(FoldFreeRegistration PUBLIC ITK_USE_SYSTEM_EIGEN)
+# ITK's image and transform IO factories for whoever links this target from the build tree (a project that pulls
+# FoldFree in with add_subdirectory need not include ITK's use file): the register-manager headers UseITK generated in
+# FoldFree's binary folder, and the definition that makes ITK's readers include them. An installed FoldFree's
+# FoldFreeConfig.cmake includes the use file in the consumer's folder instead.
+target_compile_definitions(FoldFreeRegistration INTERFACE $<BUILD_INTERFACE:ITK_IO_FACTORY_REGISTER_MANAGER>)
+target_include_directories(FoldFreeRegistration INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/ITKFactoryRegistration>)
 foldfree_target_defaults(FoldFreeRegistration)
 
 if(BUILD_TESTING)

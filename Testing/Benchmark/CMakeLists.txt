@@ -16,7 +16,7 @@ foldfree_target_defaults(ffColin27WarpBenchmark)
 # folds a voxel by central differences, misses a landmark by more than 1e-3 mm or does not converge; skipped
 # (exit 77) when mricron-data is not installed.
 add_test(NAME Benchmark.Colin27Smoke COMMAND ffColin27WarpBenchmark --smoke --threads 2)
-set_tests_properties(Benchmark.Colin27Smoke PROPERTIES LABELS Benchmark SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(Benchmark.Colin27Smoke PROPERTIES LABELS "Benchmark;slow" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # det J of one field five ways (issue 18): ITK's DisplacementFieldJacobianDeterminantFilter as is (direction ignored,
 # what plastimatch jacobian reports), the same filter on the field in the grid's axes and on an identity-direction
@@ -30,7 +30,7 @@ foldfree_target_defaults(ffDirectionConventionBenchmark)
 # The Colin27 warp and the five det J images (about 20 s on 2 cores): fails unless the direction-correct opinions
 # agree and FoldFree's field folds no voxel; skipped (exit 77) when mricron-data is not installed.
 add_test(NAME Benchmark.DirectionConventionSmoke COMMAND ffDirectionConventionBenchmark --threads 2)
-set_tests_properties(Benchmark.DirectionConventionSmoke PROPERTIES LABELS Benchmark SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(Benchmark.DirectionConventionSmoke PROPERTIES LABELS "Benchmark;slow" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # A thin spherical shell as an OpenVDB level set: the sparse warp against the dense filter and ITK's TPS on the same
 # shell as an image, each run in its own process for its peak memory.
@@ -42,7 +42,7 @@ if(FOLDFREE_MODULE_Sparse)
   # Side 96: fails unless the sparse warp is fold-free, its region closed, converged, and solved on fewer voxels
   # than the dense warp of the same box.
   add_test(NAME Benchmark.SparseShellSmoke COMMAND ffSparseShellWarpBenchmark --smoke --threads 2)
-  set_tests_properties(Benchmark.SparseShellSmoke PROPERTIES LABELS Benchmark TIMEOUT 300)
+  set_tests_properties(Benchmark.SparseShellSmoke PROPERTIES LABELS "Benchmark;slow" TIMEOUT 300)
 endif()
 
 # A streamed warp of a synthetic N^3 uint8 volume (default 1024^3) through stock ITK: peak memory and time, FoldFree's
@@ -52,4 +52,4 @@ add_executable(ffStreamingWarpBenchmark ffStreamingWarpBenchmark.cxx)
 target_link_libraries(ffStreamingWarpBenchmark PRIVATE FoldFree::Registration nlohmann_json::nlohmann_json)
 foldfree_target_defaults(ffStreamingWarpBenchmark)
 add_test(NAME Benchmark.StreamingWarpSmoke COMMAND ffStreamingWarpBenchmark --smoke --threads 2)
-set_tests_properties(Benchmark.StreamingWarpSmoke PROPERTIES LABELS Benchmark TIMEOUT 300)
+set_tests_properties(Benchmark.StreamingWarpSmoke PROPERTIES LABELS "Benchmark;slow" TIMEOUT 300)

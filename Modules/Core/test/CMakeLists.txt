@@ -1,4 +1,6 @@
+# The hard certified cases take a minute or more on 2 cores.
 foldfree_add_gtest_driver(Core
+  SLOW "^CellCertificate[.]HardCases|^FoldoverFreeDeformation[.]RandomCases"
   SOURCES
     ffRadialKernelGTest.cxx
     ffRBFInterpolantGTest.cxx
