@@ -21,7 +21,8 @@ if(FOLDFREE_CLANG_FORMAT)
   file(GLOB_RECURSE foldfreeFormattedSources CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/Modules/*.h ${PROJECT_SOURCE_DIR}/Modules/*.hxx ${PROJECT_SOURCE_DIR}/Modules/*.cxx
     ${PROJECT_SOURCE_DIR}/Applications/*.h ${PROJECT_SOURCE_DIR}/Applications/*.cxx
-    ${PROJECT_SOURCE_DIR}/Testing/*.h ${PROJECT_SOURCE_DIR}/Testing/*.cxx)
+    ${PROJECT_SOURCE_DIR}/Testing/*.h ${PROJECT_SOURCE_DIR}/Testing/*.cxx
+    ${PROJECT_SOURCE_DIR}/Examples/*.cxx)
   add_test(NAME Style.ClangFormat
     COMMAND ${FOLDFREE_CLANG_FORMAT} --dry-run -Werror ${foldfreeFormattedSources}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
