@@ -39,9 +39,8 @@ if(FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_Visualization AND FOLDFR
 endif()
 # deform2d (and magnify) need ShapeDeformation, Parameterization's mesh helpers, Visualization (mesh files) and ITK.
 if(FOLDFREE_MODULE_ShapeDeformation AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
-  target_sources(FoldFreeApplications PRIVATE src/ffDeform2DCommand.cxx src/ffMagnifyCommand.cxx
-    src/ffPlanarImageWarp.cxx)
-  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::ShapeDeformation)
+  target_sources(FoldFreeApplications PRIVATE src/ffDeform2DCommand.cxx src/ffMagnifyCommand.cxx)
+  target_link_libraries(FoldFreeApplications PUBLIC FoldFree::ShapeDeformationITK)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_SHAPEDEFORMATION)
   if(NOT FOLDFREE_MODULE_Parameterization)
     target_sources(FoldFreeApplications PRIVATE src/ffMeshOverlayPNG.cxx)

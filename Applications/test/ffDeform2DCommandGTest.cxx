@@ -7,6 +7,7 @@
 
 #include "ffCommandRun.h"
 #include "ffPictureTesting.h"
+#include "ffReportSchemaTesting.h"
 #include "ffSurfaceIO.h"
 #include "ffTestingHelpers.h"
 
@@ -250,39 +251,42 @@ TEST_F(Deform2DCommand, BrainSliceEndToEnd)
                                        std::to_string(tolerance),
                                        "--background",
                                        "255",
+                                       "--compare-baselines",
                                        "--quiet" });
   ASSERT_EQ(run.Code, 0) << run.Err << run.Out;
+  EXPECT_NE(run.Out.find("baselines: ARAP flips"), std::string::npos) << run.Out;
   EXPECT_NE(run.Out.find("converged after"), std::string::npos) << run.Out;
   EXPECT_TRUE(run.Err.empty()) << "--quiet: " << run.Err;
 
   const nlohmann::json report = ReadReport(m_Folder / "report.json");
-  for (const char * key : { "flipped_triangles",
-                            "max_constraint_residual",
-                            "iterations",
-                            "converged",
-                            "distortion",
-                            "baselines",
-                            "seconds",
-                            "tolerance" })
+  FOLDFREE_EXPECT_REPORT_VALID((m_Folder / "report.json").string());
+  for (const char * key : { "solve", "constraints", "quality", "distortion", "baselines", "seconds" })
   {
     EXPECT_TRUE(report.contains(key)) << key;
   }
+  EXPECT_EQ(report["solve"]["unit"], "pixel");
+  EXPECT_EQ(report["quality"]["element"], "triangle");
+  EXPECT_GT(report["quality"]["min_det_j"].get<double>(), 0.0);
+  EXPECT_EQ(report["constraints"]["count"], constraints.size());
+  EXPECT_EQ(report["solve"]["iteration_count"].get<unsigned>(),
+            report["local_global_iterations"].get<unsigned>() + report["finishing_iterations"].get<unsigned>());
+  EXPECT_EQ(report["inputs"]["image"], m_Brain);
   EXPECT_EQ(report["command"], "deform2d");
   EXPECT_EQ(report["constraint_count"], constraints.size());
-  EXPECT_EQ(report["flipped_triangles"], 0);
-  EXPECT_TRUE(report["converged"].get<bool>());
-  EXPECT_NEAR(report["tolerance"].get<double>(), tolerance, 1e-12);
-  EXPECT_LT(report["max_constraint_residual"].get<double>(), tolerance);
+  EXPECT_EQ(report["quality"]["folded"], 0);
+  EXPECT_TRUE(report["solve"]["converged"].get<bool>());
+  EXPECT_NEAR(report["solve"]["tolerance"].get<double>(), tolerance, 1e-12);
+  EXPECT_LT(report["constraints"]["max_residual"].get<double>(), tolerance);
   EXPECT_GT(report["baselines"]["arap"]["flipped_triangles"].get<int>(), 0) << "the ARAP baseline folds";
   EXPECT_EQ(report["distortion"]["flipped_triangles"], 0);
   std::cout << "brain slice: " << report["vertices"] << " vertices, " << report["triangles"]
-            << " triangles; flips: ours " << report["flipped_triangles"] << ", ARAP "
+            << " triangles; flips: ours " << report["quality"]["folded"] << ", ARAP "
             << report["baselines"]["arap"]["flipped_triangles"] << ", eigenvalue clamping "
             << report["baselines"]["eigenvalue_clamping"]["flipped_triangles"] << "; residual "
-            << report["max_constraint_residual"] << " after " << report["local_global_iterations"] << " local/global + "
-            << report["finishing_iterations"] << " RBF iterations (stop: " << report["stop_reason"]
-            << "); mean condition number " << report["distortion"]["mean_condition_number"] << "; seconds "
-            << report["seconds"].dump() << "\n";
+            << report["constraints"]["max_residual"] << " after " << report["local_global_iterations"]
+            << " local/global + " << report["finishing_iterations"]
+            << " RBF iterations (stop: " << report["solve"]["stop_reason"] << "); mean condition number "
+            << report["distortion"]["mean_condition_number"] << "; seconds " << report["seconds"].dump() << "\n";
 
   // The output, read back: the input's size and 8-bit grey type.
   const FileHeader header = ReadHeader(m_Folder / "out.png");
@@ -381,8 +385,11 @@ TEST_F(Deform2DCommand, IdentityConstraintsReproduceTheImage)
                                        "--quiet" });
   ASSERT_EQ(run.Code, 0) << run.Err << run.Out;
   const nlohmann::json report = ReadReport(m_Folder / "report.json");
-  EXPECT_EQ(report["flipped_triangles"], 0);
-  EXPECT_EQ(report["baselines"]["arap"]["flipped_triangles"], 0);
+  EXPECT_EQ(report["quality"]["folded"], 0);
+  FOLDFREE_EXPECT_REPORT_VALID((m_Folder / "report.json").string());
+  EXPECT_FALSE(report.contains("baselines")) << "the baselines run only with --compare-baselines";
+  EXPECT_EQ(run.Out.find("baselines"), std::string::npos) << run.Out;
+  EXPECT_NEAR(report["constraints"]["max_residual"].get<double>(), 0.0, 1e-9);
   const GreyImage::Pointer input = ReadPicture<GreyImage>(m_Brain);
   const GreyImage::Pointer output = ReadPicture<GreyImage>(m_Folder / "out.png");
   ASSERT_EQ(input->GetLargestPossibleRegion().GetSize(), output->GetLargestPossibleRegion().GetSize());
@@ -406,7 +413,7 @@ TEST_F(Deform2DCommand, IdentityConstraintsReproduceTheImage)
   }
   std::cout << "identity: " << exact << " of " << 181 * 217 << " pixels exact, largest difference inside " << largest[0]
             << " " << where[0] << ", on the border " << largest[1] << " " << where[1] << "; " << uncovered
-            << " pixels uncovered; residual " << report["max_constraint_residual"] << "\n";
+            << " pixels uncovered; residual " << report["constraints"]["max_residual"] << "\n";
   EXPECT_LE(largest[0], 1) << "inside, at " << where[0];
   EXPECT_LE(largest[1], 1) << "on the image border, at " << where[1];
   EXPECT_EQ(uncovered, 0) << "the identity map covers every pixel centre";
@@ -441,16 +448,17 @@ TEST_F(Deform2DCommand, PlanarMeshKeepsItsOrientationWithoutAFlip)
                                          "--quiet" });
     ASSERT_EQ(run.Code, 0) << name << ": " << run.Err << run.Out;
     const nlohmann::json report = ReadReport(reportPath);
-    const double tolerance = report["tolerance"].get<double>();
+    const double tolerance = report["solve"]["tolerance"].get<double>();
     EXPECT_NEAR(tolerance, 1e-3 * (k - 1), 1e-12) << "default: 1e-3 of the domain";
-    EXPECT_EQ(report["flipped_triangles"], 0) << name;
-    EXPECT_TRUE(report["converged"].get<bool>()) << name;
+    EXPECT_EQ(report["quality"]["folded"], 0) << name;
+    EXPECT_TRUE(report["solve"]["converged"].get<bool>()) << name;
     EXPECT_EQ(report["vertices"], k * k);
     EXPECT_EQ(report["constraint_vertices_inserted"], 1);
-    std::cout << name << " grid: flips: ARAP " << report["baselines"]["arap"]["flipped_triangles"]
-              << ", eigenvalue clamping " << report["baselines"]["eigenvalue_clamping"]["flipped_triangles"]
-              << "; residual " << report["max_constraint_residual"] << ", added vertices " << report["added_vertices"]
-              << ", seconds " << report["seconds"].dump() << "\n";
+    FOLDFREE_EXPECT_REPORT_VALID(reportPath.string());
+    EXPECT_EQ(report["solve"]["unit"], "model");
+    EXPECT_EQ(report["inputs"]["mesh"], input.string());
+    std::cout << name << " grid: residual " << report["constraints"]["max_residual"] << ", added vertices "
+              << report["added_vertices"] << ", seconds " << report["seconds"].dump() << "\n";
 
     const foldfree::TriangleSurface surface = foldfree::ReadSurface(output.string());
     ASSERT_GE(surface.Vertices.rows(), k * k + 1) << name;
@@ -518,12 +526,12 @@ TEST_F(Deform2DCommand, BinaryArchStaysBinary)
                                        "--quiet" });
   ASSERT_EQ(run.Code, 0) << run.Err << run.Out;
   const nlohmann::json report = ReadReport(m_Folder / "report.json");
-  EXPECT_EQ(report["flipped_triangles"], 0);
-  EXPECT_TRUE(report["converged"].get<bool>());
-  std::cout << "arch: " << report["vertices"] << " vertices; flips: ARAP "
-            << report["baselines"]["arap"]["flipped_triangles"] << ", eigenvalue clamping "
-            << report["baselines"]["eigenvalue_clamping"]["flipped_triangles"] << "; residual "
-            << report["max_constraint_residual"] << ", seconds " << report["seconds"].dump() << "\n";
+  EXPECT_EQ(report["quality"]["folded"], 0);
+  EXPECT_TRUE(report["solve"]["converged"].get<bool>());
+  FOLDFREE_EXPECT_REPORT_VALID((m_Folder / "report.json").string());
+  EXPECT_EQ(report["inputs"]["shape"], shape);
+  std::cout << "arch: " << report["vertices"] << " vertices; residual " << report["constraints"]["max_residual"]
+            << ", seconds " << report["seconds"].dump() << "\n";
 
   const FileHeader header = ReadHeader(m_Folder / "out.png");
   EXPECT_EQ(header.Size, (std::vector<std::size_t>{ std::size_t(width), std::size_t(height) }));

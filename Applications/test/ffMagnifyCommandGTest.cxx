@@ -6,6 +6,7 @@
 
 #include "ffCommandRun.h"
 #include "ffPictureTesting.h"
+#include "ffReportSchemaTesting.h"
 #include "ffTestingHelpers.h"
 
 #include "itkImageFileReader.h"
@@ -82,8 +83,16 @@ TEST_F(MagnifyCommand, BrainSliceROIIsEnlargedWithoutAFoldOrASeam)
   // The ROI boundary is enlarged by the zoom, measured on the deformed mesh.
   EXPECT_NEAR(report["measured_zoom"][0].get<double>(), 1.6, 1e-3);
   EXPECT_NEAR(report["measured_zoom"][1].get<double>(), 1.6, 1e-3);
-  EXPECT_EQ(report["flipped_triangles"], 0);
-  EXPECT_TRUE(report["converged"].get<bool>());
+  FOLDFREE_EXPECT_REPORT_VALID((m_Folder / "report.json").string());
+  EXPECT_EQ(report["quality"]["folded"], 0);
+  EXPECT_GT(report["quality"]["min_det_j"].get<double>(), 0.0);
+  EXPECT_TRUE(report["solve"]["converged"].get<bool>());
+  EXPECT_EQ(report["solve"]["unit"], "pixel");
+  EXPECT_LE(report["constraints"]["max_residual"].get<double>(), report["solve"]["tolerance"].get<double>());
+  EXPECT_EQ(report["constraints"]["count"].get<int>(),
+            report["roi_constraints"].get<int>() + report["border_constraints"].get<int>());
+  EXPECT_FALSE(report.contains("baselines"));
+  EXPECT_EQ(report["inputs"]["image"], m_Brain);
   // Outside the enlarged ROI the view field is compressed only mildly: a mean singular-value ratio below 1.5.
   EXPECT_LT(report["distortion_outside_roi"]["mean_condition_number"].get<double>(), 1.5);
   // The seam: pasting adds a jump across the ROI border over what the view field has there by itself; Poisson
@@ -153,7 +162,11 @@ TEST_F(MagnifyCommand, FramesOfAVideoGetTheSameMagnification)
                                       (m_Folder / "report.json").string(),
                                       "--quiet" });
   ASSERT_EQ(run.Code, 0) << run.Err << run.Out;
-  EXPECT_EQ(ReadJSON(m_Folder / "report.json")["frames"].size(), 3u);
+  const nlohmann::json report = ReadJSON(m_Folder / "report.json");
+  FOLDFREE_EXPECT_REPORT_VALID((m_Folder / "report.json").string());
+  EXPECT_EQ(report["frames"].size(), 3u);
+  EXPECT_EQ(report["inputs"]["frames"].size(), 3u);
+  EXPECT_EQ(report["outputs"]["frames"].size(), 3u);
   const GreyImage::Pointer first = ReadGrey(outputs / "frame0.png");
   const GreyImage::Pointer second = ReadGrey(outputs / "frame1.png");
   // The same deformation for every frame: frame 1 is frame 0 brighter by 10 wherever neither clipped.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "ffEdgeReconstruction.h"
+#include "ffFoldoverFreeDeformation.h"
 #include "ffJacobianBounds.h"
 
 #include <functional>
@@ -84,6 +85,8 @@ struct ShapeDeformationResult
   double Residual{ 0.0 };
   std::string StopReason;
   std::vector<ShapeIterationRecord> Iterations;
+  /** The finishing stage's steps (empty when it did not run). */
+  std::vector<IterationRecord> FinishingRecords;
   DeformationDistortion Distortion;
 };
 

@@ -295,6 +295,7 @@ DeformShapeFoldoverFree(const PointMatrix<2> & rest,
     result.Positions = finished.UV;
     result.AddedVertices = finished.AddedVertices;
     result.FinishingIterations = unsigned(finished.Iterations.size());
+    result.FinishingRecords = finished.Iterations;
     result.Residual = MaximumResidual(result.Positions, constraints, targets);
     result.Converged = finished.Converged && result.Residual <= options.Tolerance;
     result.StopReason = result.Converged

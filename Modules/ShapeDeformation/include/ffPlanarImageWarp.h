@@ -1,7 +1,9 @@
 #pragma once
 
-// Resampling a 2-D image through per-pixel source positions (backward mapping, Sec. 5.1), for deform2d and magnify.
-#include "ffPointMatrix.h"
+// The ITK part of ShapeDeformation: a 2-D image as the domain of a deformation (a grid, or a binary shape's
+// outline, triangulated) and resampled through the deformed mesh by backward mapping (Sec. 5.1).
+#include "ffFoldoverFreeShapeDeformation.h"
+#include "ffPlanarMeshes.h"
 
 #include "itkImage.h"
 
@@ -42,6 +44,20 @@ ResampleAtSources(const PlanarImage * input,
  * `context` when the mask has no shape. */
 std::vector<PointMatrix<2>>
 ShapeBoundaryPolygons(const PlanarImage * mask, double spacing, const std::string & context);
+
+/** The mesh of an image's domain, pixel centres 0 .. size - 1: the grid of square cells of side `step`, or (`shape`)
+ * the outline of the mask > 0.5 triangulated by constrained Delaunay refinement to triangles of edges about `step`
+ * (Sec. 5.1). Throws InputError naming `context` for an image smaller than 2 x 2 or a mask with no shape. */
+PlanarMesh
+TriangulatePlanarImage(const PlanarImage * image, bool shape, double step, const std::string & context);
+
+/** `image` deformed by `deformation` (a mesh on its pixel grid): every output pixel takes the value at its backward
+ * map (BackwardMapPixels); pixels the deformed mesh does not cover get `background`. Same grid as `image`. */
+PlanarImage::Pointer
+WarpPlanarImage(const PlanarImage * image,
+                const ShapeDeformationResult & deformation,
+                PlanarInterpolation interpolation,
+                double background);
 
 /** The grey values 0-255 of `image`, its range stretched (for overlay pictures), row by row from the top. */
 std::vector<unsigned char>

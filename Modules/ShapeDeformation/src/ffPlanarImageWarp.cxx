@@ -1,6 +1,8 @@
 #include "ffPlanarImageWarp.h"
 
 #include "ffInputError.h"
+#include "ffShapeTriangulation.h"
+#include "ffTriangleMeshBackwardMap.h"
 
 #include "itkBSplineInterpolateImageFunction.h"
 #include "itkContourExtractor2DImageFilter.h"
@@ -177,6 +179,36 @@ ShapeBoundaryPolygons(const PlanarImage * mask, double spacing, const std::strin
     throw InputError(context + ": the mask has no shape (no pixel above 0.5, or only specks)");
   }
   return polygons;
+}
+
+PlanarMesh
+TriangulatePlanarImage(const PlanarImage * image, bool shape, double step, const std::string & context)
+{
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  const double width = double(size[0]) - 1.0;
+  const double height = double(size[1]) - 1.0;
+  if (width < 1.0 || height < 1.0)
+  {
+    throw InputError(context + ": the image needs at least 2 x 2 pixels");
+  }
+  if (!shape)
+  {
+    return TriangulateRectangle(width, height, step);
+  }
+  // The outline is sampled finer than the triangles (at most 4 pixels apart) so thin parts keep their shape.
+  return TriangulatePolygons(ShapeBoundaryPolygons(image, std::clamp(0.5 * step, 1.0, 4.0), context), step, context);
+}
+
+PlanarImage::Pointer
+WarpPlanarImage(const PlanarImage * image,
+                const ShapeDeformationResult & deformation,
+                PlanarInterpolation interpolation,
+                double background)
+{
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  const PointMatrix<2> sources = BackwardMapPixels(
+    deformation.RestVertices, deformation.Positions, deformation.Triangles, int(size[0]), int(size[1]));
+  return ResampleAtSources(image, sources, image, interpolation, background);
 }
 
 std::vector<unsigned char>
