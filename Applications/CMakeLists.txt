@@ -12,7 +12,6 @@ if(FOLDFREE_MODULE_Registration)
     src/ffImageCommandSupport.cxx
     src/ffWarpCommand.cxx
     src/ffTransformPointsCommand.cxx
-    src/ffTransformInput.cxx
     src/ffJacobianCommand.cxx)
   # transform-points and jacobian read ITK transform files (.h5, .tfm/.txt, .mat): the ITKIOTransform* components of
   # FoldFree::Registration, registered by UseITK's generated manager.

@@ -1,7 +1,8 @@
 #pragma once
 
-// What the image subcommands share that needs no ITK header: image information, progress on a terminal, text
-// outputs, path checks. ITK templates for reading and writing are in ffImageIO.h.
+// What the image subcommands share that needs no ITK header: progress on a terminal, text outputs, errors as one
+// line. Image information is Registration's (ffImageInformation.h), its ITK reading and writing ffImageFileIO.h.
+#include "ffImageInformation.h"
 #include "ffLandmarkFileIO.h"
 
 #include <chrono>
@@ -14,37 +15,12 @@
 namespace foldfree
 {
 
-/** What an image file holds, read from its header only. */
-struct ImageInformation
-{
-  std::string Path;
-  unsigned int Dimension{ 0 };
-  /** ITK's IOComponentEnum, as an integer so that this header needs no ITK. */
-  int ComponentType{ 0 };
-  std::string ComponentTypeName;
-  unsigned int Components{ 1 };
-  /** An RGB or RGBA image, read as its luminance. */
-  bool Colour{ false };
-  /** The grid (3-D; a 2-D image has z origin 0, z spacing 1 and an identity third row/column). */
-  ImageGeometry Geometry;
-};
-
-/** Reads the header of `path`. Throws InputError naming `option` and `path` if the file is missing, has no ITK
- * image IO that can read it, or is not a 2-D or 3-D scalar (or RGB/RGBA) image. */
-ImageInformation
-ReadImageInformation(const std::string & path, const std::string & option);
-
 /** Wall-clock seconds since `start` (the timings of the reports). */
 inline double
 SecondsSince(std::chrono::steady_clock::time_point start)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-
-/** Throws InputError naming `option` when no ITK image writer takes the extension of `path` (.vdb is left to the
- * OpenVDB writer; "" is skipped): checked before any work, not found by the writer at the end. */
-void
-CheckImageOutputFormat(const std::string & path, const std::string & option);
 
 /** Runs a subcommand's work: its InputError, itk::ExceptionObject or other exception becomes one line
  * "foldfree <command>: message" on `err` (WithoutLibraryInternals, and NameLandmarkFile with the landmark files the

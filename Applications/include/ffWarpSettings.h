@@ -1,5 +1,7 @@
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <limits>
 #include <optional>
 #include <string>
@@ -43,5 +45,10 @@ struct WarpSettings
   bool Force{ false };
   bool Quiet{ false };
 };
+
+/** The envelope of a warp's report (Documentation/foldfree-report.schema.json), dense or sparse: inputs (moving,
+ * reference, the landmark files) and outputs (null where not asked for), and the interpolation. */
+nlohmann::json
+WarpReportEnvelope(const WarpSettings & settings, const std::string & fixedSource, const std::string & movingSource);
 
 } // namespace foldfree

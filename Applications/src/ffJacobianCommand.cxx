@@ -6,6 +6,7 @@
 #include "ffImageCommandSupport.h"
 #include "ffImageIO.h"
 #include "ffInputError.h"
+#include "ffReportJSON.h"
 #include "ffVersion.h"
 
 #include "itkDisplacementFieldJacobianAnalysis.h"
@@ -172,33 +173,42 @@ struct JacobianInput
   std::string Description;       // of a sampled transform
 };
 
+/** The analysis of a field and, for a sampled transform, the statistics of its analytic det J. */
 template <unsigned int VDimension>
-int
-RunJacobian(const JacobianSettings & settings,
-            const JacobianInput<VDimension> & input,
-            std::ostream & out,
-            std::ostream & err)
+struct JacobianMeasurement
 {
   using FieldType = itk::Image<itk::Vector<double, VDimension>, VDimension>;
-  using DeterminantImageType = itk::Image<double, VDimension>;
-  using AnalysisType = itk::DisplacementFieldJacobianAnalysis<FieldType, DeterminantImageType>;
-  const auto start = Clock::now();
-  StagedOutputs staged;
+  using AnalysisType = itk::DisplacementFieldJacobianAnalysis<FieldType, itk::Image<double, VDimension>>;
+  typename AnalysisType::Pointer Analysis;
+  typename AnalysisType::MaskImageType::Pointer Mask;
+  DeterminantStatistics AnalyticStatistics;
+  double ReadSeconds{ 0.0 };
+  double AnalysisSeconds{ 0.0 };
 
-  const typename FieldType::Pointer field = input.Field;
-  const bool analytic = input.AnalyticDeterminant.IsNotNull();
-  typename AnalysisType::MaskImageType::Pointer mask;
+  double
+  Fraction(std::size_t count) const
+  {
+    return double(count) / double(Analysis->GetNumberOfVoxelsInStatistics());
+  }
+};
+
+template <unsigned int VDimension>
+JacobianMeasurement<VDimension>
+MeasureJacobian(const JacobianSettings & settings, const JacobianInput<VDimension> & input, std::ostream & err)
+{
+  const auto start = Clock::now();
+  JacobianMeasurement<VDimension> measurement;
   if (!settings.Mask.empty())
   {
-    mask = ReadMask<VDimension>(settings.Mask, field.GetPointer());
+    measurement.Mask = ReadMask<VDimension>(settings.Mask, input.Field.GetPointer());
   }
-  const double readSeconds = SecondsSince(start);
-
-  auto analysis = AnalysisType::New();
-  analysis->SetDisplacementField(field);
-  if (mask)
+  measurement.ReadSeconds = SecondsSince(start);
+  auto analysis = JacobianMeasurement<VDimension>::AnalysisType::New();
+  measurement.Analysis = analysis;
+  analysis->SetDisplacementField(input.Field);
+  if (measurement.Mask)
   {
-    analysis->SetMaskImage(mask);
+    analysis->SetMaskImage(measurement.Mask);
   }
   analysis->SetGenerateDigitalDiffeomorphismImage(!settings.DigitalImage.empty());
   std::unique_ptr<ProgressBar> progress;
@@ -216,54 +226,43 @@ RunJacobian(const JacobianSettings & settings,
   {
     throw InputError("--field '" + settings.Field + "': " + error.GetDescription());
   }
-  DeterminantStatistics analyticStatistics;
-  if (analytic)
+  if (input.AnalyticDeterminant)
   {
-    analyticStatistics = Statistics<VDimension>(input.AnalyticDeterminant.GetPointer(), mask.GetPointer());
+    measurement.AnalyticStatistics =
+      Statistics<VDimension>(input.AnalyticDeterminant.GetPointer(), measurement.Mask.GetPointer());
   }
-  const double analysisSeconds = SecondsSince(analysisStart);
-  progress.reset();
+  measurement.AnalysisSeconds = SecondsSince(analysisStart);
+  return measurement;
+}
 
-  const auto writeStart = Clock::now();
-  if (!settings.Jacobian.empty())
-  {
-    WriteImage(
-      ToFloat<VDimension>(analytic ? input.AnalyticDeterminant.GetPointer() : analysis->GetJacobianDeterminantImage())
-        .GetPointer(),
-      staged.Stage(settings.Jacobian),
-      settings.Jacobian);
-  }
-  if (!settings.DigitalImage.empty())
-  {
-    WriteImage(ToFloat<VDimension>(analysis->GetDigitalDiffeomorphismImage()).GetPointer(),
-               staged.Stage(settings.DigitalImage),
-               settings.DigitalImage);
-  }
-
-  const auto size = field->GetLargestPossibleRegion().GetSize();
-  const std::size_t voxels = field->GetLargestPossibleRegion().GetNumberOfPixels();
-  const std::size_t inStatistics = analysis->GetNumberOfVoxelsInStatistics();
-  const auto fraction = [inStatistics](std::size_t count) { return double(count) / double(inStatistics); };
-  const char * volumeUnits = VDimension == 3 ? "mm^3" : "mm^2";
-
-  nlohmann::json report;
-  report["command"] = "jacobian";
-  report["version"] = VersionString();
-  report["field"] = settings.Field;
+/** The report (Documentation/foldfree-report.schema.json): the envelope, the grid, the counts of both fold tests,
+ * SDlogJ, and "quality" from the central differences of the field. */
+template <unsigned int VDimension>
+nlohmann::json
+JacobianReport(const JacobianSettings & settings,
+               const JacobianInput<VDimension> & input,
+               const JacobianMeasurement<VDimension> & measurement)
+{
+  const auto & analysis = *measurement.Analysis;
+  const auto * field = input.Field.GetPointer();
+  const auto orNull = [](const std::string & text)
+  { return text.empty() ? nlohmann::json(nullptr) : nlohmann::json(text); };
+  nlohmann::json report = ReportEnvelope("jacobian", VersionString());
+  report["inputs"] = { { "field", settings.Field },
+                       { "reference", orNull(settings.Reference) },
+                       { "mask", orNull(settings.Mask) } };
+  report["outputs"] = { { "jacobian", orNull(settings.Jacobian) }, { "digital_image", orNull(settings.DigitalImage) } };
   report["input_kind"] = TransformInputKindName(input.Kind);
-  report["reference"] = settings.Reference.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Reference);
-  report["transform"] = input.Description.empty() ? nlohmann::json(nullptr) : nlohmann::json(input.Description);
-  report["mask"] = settings.Mask.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Mask);
+  report["transform"] = orNull(input.Description);
   report["dimension"] = VDimension;
-  report["component_type"] =
-    input.ComponentTypeName.empty() ? nlohmann::json(nullptr) : nlohmann::json(input.ComponentTypeName);
-  report["size"] = nlohmann::json::array();
-  report["spacing"] = nlohmann::json::array();
-  report["origin"] = nlohmann::json::array();
-  report["direction"] = nlohmann::json::array();
+  report["component_type"] = orNull(input.ComponentTypeName);
+  for (const char * key : { "size", "spacing", "origin", "direction" })
+  {
+    report[key] = nlohmann::json::array();
+  }
   for (unsigned int d = 0; d < VDimension; ++d)
   {
-    report["size"].push_back(size[d]);
+    report["size"].push_back(field->GetLargestPossibleRegion().GetSize()[d]);
     report["spacing"].push_back(field->GetSpacing()[d]);
     report["origin"].push_back(field->GetOrigin()[d]);
     nlohmann::json row = nlohmann::json::array();
@@ -273,43 +272,58 @@ RunJacobian(const JacobianSettings & settings,
     }
     report["direction"].push_back(row);
   }
-  report["voxels"] = voxels;
-  report["voxels_in_statistics"] = inStatistics;
-  report["min_det_j"] = analysis->GetMinimumJacobianDeterminant();
-  report["max_det_j"] = analysis->GetMaximumJacobianDeterminant();
-  report["folded_voxels_central_difference"] = analysis->GetCentralDifferenceFoldedVoxels();
-  report["folded_fraction_central_difference"] = fraction(analysis->GetCentralDifferenceFoldedVoxels());
-  report["folded_voxels_digital_diffeomorphism"] = analysis->GetDigitalDiffeomorphismFoldedVoxels();
-  report["folded_fraction_digital_diffeomorphism"] = fraction(analysis->GetDigitalDiffeomorphismFoldedVoxels());
-  report["min_digital_diffeomorphism_det"] = analysis->GetMinimumDigitalDiffeomorphismDeterminant();
-  report["non_diffeomorphic_volume"] = analysis->GetNonDiffeomorphicVolume();
-  report["non_diffeomorphic_volume_units"] = volumeUnits;
-  report["mean_log_j"] = analysis->GetMeanLogJacobian();
-  report["sd_log_j"] = analysis->GetSDLogJacobian();
-  report["jacobian_image"] = analytic ? "analytic" : "central differences";
-  if (analytic)
+  report["voxels"] = field->GetLargestPossibleRegion().GetNumberOfPixels();
+  report["voxels_in_statistics"] = analysis.GetNumberOfVoxelsInStatistics();
+  QualityReport quality;
+  quality.Element = "voxel";
+  quality.Elements = analysis.GetNumberOfVoxelsInStatistics();
+  quality.Folded = analysis.GetCentralDifferenceFoldedVoxels();
+  quality.MinimumDeterminant = analysis.GetMinimumJacobianDeterminant();
+  quality.MaximumDeterminant = analysis.GetMaximumJacobianDeterminant();
+  quality.Measure = "central differences of the displacement field";
+  report["quality"] = quality.ToJSON();
+  report["folded_voxels_central_difference"] = analysis.GetCentralDifferenceFoldedVoxels();
+  report["folded_fraction_central_difference"] = measurement.Fraction(analysis.GetCentralDifferenceFoldedVoxels());
+  report["folded_voxels_digital_diffeomorphism"] = analysis.GetDigitalDiffeomorphismFoldedVoxels();
+  report["folded_fraction_digital_diffeomorphism"] =
+    measurement.Fraction(analysis.GetDigitalDiffeomorphismFoldedVoxels());
+  report["min_digital_diffeomorphism_det"] = analysis.GetMinimumDigitalDiffeomorphismDeterminant();
+  report["non_diffeomorphic_volume"] = analysis.GetNonDiffeomorphicVolume();
+  report["non_diffeomorphic_volume_units"] = VDimension == 3 ? "mm^3" : "mm^2";
+  report["mean_log_j"] = analysis.GetMeanLogJacobian();
+  report["sd_log_j"] = analysis.GetSDLogJacobian();
+  report["jacobian_image"] = input.AnalyticDeterminant ? "analytic" : "central differences";
+  report["analytic_det_j"] = nullptr;
+  if (input.AnalyticDeterminant)
   {
+    const DeterminantStatistics & analytic = measurement.AnalyticStatistics;
     report["analytic_det_j"] = {
-      { "min", analyticStatistics.Minimum },          { "max", analyticStatistics.Maximum },
-      { "folded_voxels", analyticStatistics.Folded }, { "folded_fraction", fraction(analyticStatistics.Folded) },
-      { "mean_log_j", analyticStatistics.MeanLog },   { "sd_log_j", analyticStatistics.SDLog }
+      { "min", analytic.Minimum },          { "max", analytic.Maximum },
+      { "folded_voxels", analytic.Folded }, { "folded_fraction", measurement.Fraction(analytic.Folded) },
+      { "mean_log_j", analytic.MeanLog },   { "sd_log_j", analytic.SDLog }
     };
   }
-  else
-  {
-    report["analytic_det_j"] = nullptr;
-  }
-  report["outputs"] = { { "jacobian", settings.Jacobian }, { "digital_image", settings.DigitalImage } };
-  report["seconds"] = { { "read", readSeconds },
-                        { "analysis", analysisSeconds },
-                        { "write", SecondsSince(writeStart) },
-                        { "total", SecondsSince(start) } };
-  if (!settings.Report.empty())
-  {
-    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
-  }
-  staged.Commit();
+  report["seconds"] = { { "read", measurement.ReadSeconds }, { "analysis", measurement.AnalysisSeconds } };
+  return report;
+}
 
+template <unsigned int VDimension>
+void
+PrintJacobianSummary(std::ostream & out,
+                     const JacobianSettings & settings,
+                     const JacobianInput<VDimension> & input,
+                     const JacobianMeasurement<VDimension> & measurement)
+{
+  const auto * analysis = measurement.Analysis.GetPointer();
+  const auto * field = input.Field.GetPointer();
+  const auto size = field->GetLargestPossibleRegion().GetSize();
+  const std::size_t voxels = field->GetLargestPossibleRegion().GetNumberOfPixels();
+  const std::size_t inStatistics = analysis->GetNumberOfVoxelsInStatistics();
+  const auto fraction = [&measurement](std::size_t count) { return measurement.Fraction(count); };
+  const char * volumeUnits = VDimension == 3 ? "mm^3" : "mm^2";
+  const bool analytic = input.AnalyticDeterminant.IsNotNull();
+  const DeterminantStatistics & analyticStatistics = measurement.AnalyticStatistics;
+  const auto & mask = measurement.Mask;
   std::ostringstream sizeText;
   std::ostringstream spacingText;
   for (unsigned int d = 0; d < VDimension; ++d)
@@ -355,8 +369,43 @@ RunJacobian(const JacobianSettings & settings,
   listed(analytic ? "det J image (analytic)" : "det J image", settings.Jacobian);
   listed("digital-diffeomorphism image", settings.DigitalImage);
   listed("report", settings.Report);
+}
+
+template <unsigned int VDimension>
+int
+RunJacobian(const JacobianSettings & settings,
+            const JacobianInput<VDimension> & input,
+            std::ostream & out,
+            std::ostream & err)
+{
+  const auto start = Clock::now();
+  StagedOutputs staged;
+  const JacobianMeasurement<VDimension> measurement = MeasureJacobian<VDimension>(settings, input, err);
+  const auto writeStart = Clock::now();
+  if (!settings.Jacobian.empty())
+  {
+    const auto * determinant = input.AnalyticDeterminant ? input.AnalyticDeterminant.GetPointer()
+                                                         : measurement.Analysis->GetJacobianDeterminantImage();
+    WriteImage(ToFloat<VDimension>(determinant).GetPointer(), staged.Stage(settings.Jacobian), settings.Jacobian);
+  }
+  if (!settings.DigitalImage.empty())
+  {
+    WriteImage(ToFloat<VDimension>(measurement.Analysis->GetDigitalDiffeomorphismImage()).GetPointer(),
+               staged.Stage(settings.DigitalImage),
+               settings.DigitalImage);
+  }
+  nlohmann::json report = JacobianReport<VDimension>(settings, input, measurement);
+  report["seconds"]["write"] = SecondsSince(writeStart);
+  report["seconds"]["total"] = SecondsSince(start);
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+  PrintJacobianSummary<VDimension>(out, settings, input, measurement);
   return ExitSuccess;
 }
+
 template <unsigned int VDimension>
 int
 RunFieldFileOf(const JacobianSettings & settings,
@@ -393,30 +442,9 @@ RunSampled(const JacobianSettings & settings, TransformInputKind kind, std::ostr
   input.Description = sampled.Description;
   return RunJacobian<VDimension>(settings, input, out, err);
 }
-} // namespace
-
-int
-RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+void
+AddJacobianOptions(CLI::App & app, JacobianSettings & settings)
 {
-  JacobianSettings settings;
-  CLI::App app{
-    "Measure a displacement field: Jacobian determinant det J of phi(x) = x + u(x), folded voxels and SDlogJ.\n"
-    "The field is in ITK's convention, as foldfree warp, ANTs, elastix (transformix -def all), plastimatch and\n"
-    "3D Slicer write it: a vector image with one component per dimension, u(x) = T(x) - x at each voxel centre x,\n"
-    "in LPS mm. Derivatives are physical: the image direction and spacing are both taken into account\n"
-    "(direction-correct, unlike ITK 5.2's DisplacementFieldJacobianDeterminantFilter, which ignores the direction).\n"
-    "Folded voxels are counted two ways: det J <= 0 by central differences, and the digital-diffeomorphism test of\n"
-    "Liu et al. (IJCV 2024: a voxel folds if any of its finite-difference stencils, 4 in 2-D and 10 in 3-D, has a\n"
-    "determinant <= 0). SDlogJ is the standard deviation of log(clamp(det J, 1e-9, 1e9)) as in Learn2Reg.\n"
-    "The input may also be a transform, sampled at the voxel centres of --reference IMAGE: an ITK transform file\n"
-    "(.h5, .tfm, .txt, .mat; affine, BSpline, DisplacementFieldTransform, composite, FoldoverFreeRBFTransform) or a\n"
-    "FoldFree JSON map (foldfree warp --transform). Its displacement field on that grid is analysed as above, and\n"
-    "where the transform has a Jacobian of its own (linear transforms, FoldFree maps, composites of these) det J is\n"
-    "also computed analytically there; --jacobian then writes the analytic det J. A displacement field with\n"
-    "--reference is resampled onto that grid (linear interpolation, 0 outside the field).\n"
-    "Exit status 0 whether or not folds are found (this is a measurement); 1 on bad input.",
-    "foldfree jacobian"
-  };
   app
     .add_option("-i,--field",
                 settings.Field,
@@ -441,7 +469,32 @@ RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, st
   app.add_option("-r,--report", settings.Report, "JSON report with every figure printed, the grid and the outputs");
   app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
   app.add_flag("-q,--quiet", settings.Quiet, "No progress bar");
+}
+} // namespace
 
+int
+RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  JacobianSettings settings;
+  CLI::App app{
+    "Measure a displacement field: Jacobian determinant det J of phi(x) = x + u(x), folded voxels and SDlogJ.\n"
+    "The field is in ITK's convention, as foldfree warp, ANTs, elastix (transformix -def all), plastimatch and\n"
+    "3D Slicer write it: a vector image with one component per dimension, u(x) = T(x) - x at each voxel centre x,\n"
+    "in LPS mm. Derivatives are physical: the image direction and spacing are both taken into account\n"
+    "(direction-correct, unlike ITK 5.2's DisplacementFieldJacobianDeterminantFilter, which ignores the direction).\n"
+    "Folded voxels are counted two ways: det J <= 0 by central differences, and the digital-diffeomorphism test of\n"
+    "Liu et al. (IJCV 2024: a voxel folds if any of its finite-difference stencils, 4 in 2-D and 10 in 3-D, has a\n"
+    "determinant <= 0). SDlogJ is the standard deviation of log(clamp(det J, 1e-9, 1e9)) as in Learn2Reg.\n"
+    "The input may also be a transform, sampled at the voxel centres of --reference IMAGE: an ITK transform file\n"
+    "(.h5, .tfm, .txt, .mat; affine, BSpline, DisplacementFieldTransform, composite, FoldoverFreeRBFTransform) or a\n"
+    "FoldFree JSON map (foldfree warp --transform). Its displacement field on that grid is analysed as above, and\n"
+    "where the transform has a Jacobian of its own (linear transforms, FoldFree maps, composites of these) det J is\n"
+    "also computed analytically there; --jacobian then writes the analytic det J. A displacement field with\n"
+    "--reference is resampled onto that grid (linear interpolation, 0 outside the field).\n"
+    "Exit status 0 whether or not folds are found (this is a measurement); 1 on bad input.",
+    "foldfree jacobian"
+  };
+  AddJacobianOptions(app, settings);
   if (const auto done = ParseCommandLine(app, args, out, err))
   {
     return *done;

@@ -9,6 +9,7 @@
 #include "ffIterationReport.h"
 #include "ffSparseGridWarp.h"
 #include "ffTransformFileOutput.h"
+#include "ffReportJSON.h"
 #include "ffVersion.h"
 #include "itkVDBGridConversion.h"
 
@@ -100,6 +101,155 @@ CheckSparseWarpSettings(const WarpSettings & settings)
   }
 }
 
+namespace
+{
+void
+WriteSparseOutputs(const WarpSettings & settings,
+                   const SparseWarpResult & result,
+                   const nlohmann::json & metadata,
+                   StagedOutputs & staged)
+{
+  if (IsVDBPath(settings.Output))
+  {
+    WriteVDBGrids(staged.Stage(settings.Output), { result.Output });
+  }
+  else
+  {
+    WriteGridAsImage(*result.Output, staged.Stage(settings.Output), settings.Output);
+  }
+  if (!settings.Jacobian.empty())
+  {
+    if (IsVDBPath(settings.Jacobian))
+    {
+      WriteVDBGrids(staged.Stage(settings.Jacobian), { result.JacobianDeterminant });
+    }
+    else
+    {
+      WriteGridAsImage(*result.JacobianDeterminant, staged.Stage(settings.Jacobian), settings.Jacobian);
+    }
+  }
+  if (!settings.DisplacementField.empty())
+  {
+    WriteVDBGrids(staged.Stage(settings.DisplacementField), { result.Displacement });
+  }
+  if (!settings.Transform.empty())
+  {
+    if (TransformOutputKind(settings.Transform, "--transform") == TransformFileKind::ITK)
+    {
+      WriteFoldoverFreeTransformFile<3>(result.Map, staged.Stage(settings.Transform), settings.Transform);
+    }
+    else
+    {
+      WriteCompositeMap<3>(staged.Stage(settings.Transform), result.Map, VersionString(), metadata.dump());
+    }
+  }
+}
+
+/** solve, constraints, quality (det J of the map at the candidate voxels) and the sparse figures. */
+nlohmann::json
+SparseWarpReport(const SparseWarpOptions & options,
+                 const SparseWarpResult & result,
+                 const ConstraintReport & constraints,
+                 const std::vector<std::string> & labels,
+                 const std::vector<VDBGridInformation> & grids,
+                 const openvdb::GridBase & grid)
+{
+  SolveReport solve;
+  solve.Kernel = options.Deformation.Kernel.Describe();
+  solve.SafetyFactor = options.Deformation.SafetyFactor;
+  solve.Tolerance = result.Tolerance;
+  solve.Unit = "mm";
+  solve.Converged = result.Converged;
+  solve.StopReason = result.StopReason;
+  solve.Iterations = result.Iterations;
+  for (const IterationRecord & record : result.Iterations)
+  {
+    solve.ReroutedPairs = std::max(solve.ReroutedPairs, record.ReroutedPairs);
+  }
+  QualityReport quality;
+  quality.Element = "voxel";
+  quality.Elements = result.CandidateVoxels;
+  quality.Folded = result.FoldedVoxels;
+  quality.MinimumDeterminant = result.MinimumJacobianDeterminant;
+  quality.MaximumDeterminant = result.MaximumJacobianDeterminant;
+  quality.Measure = "the map's Jacobian at the voxels solved on (the output's active voxels and a closing layer)";
+  nlohmann::json gridList = nlohmann::json::array();
+  for (const VDBGridInformation & information : grids)
+  {
+    gridList.push_back(information.Name);
+  }
+  nlohmann::json report = { { "solve", solve.ToJSON() },
+                            { "constraints", constraints.ToJSON() },
+                            { "quality", quality.ToJSON() },
+                            { "dimension", 3 },
+                            { "voxels", result.OutputActiveVoxels },
+                            { "landmark_pairs", constraints.Residuals.size() } };
+  report["constraints"]["labels"] = labels;
+  report["digital_diffeomorphism"] = { { "mode", "off" }, { "why", "the finite-difference test needs a dense grid" } };
+  report["sparse"] = { { "grid", grid.getName() },
+                       { "grid_type", grid.type() },
+                       { "grid_class", VDBGridClassName(grid.getGridClass()) },
+                       { "grids_in_file", gridList },
+                       { "input_active_voxels", result.InputActiveVoxels },
+                       { "candidate_voxels", result.CandidateVoxels },
+                       { "output_active_voxels", result.OutputActiveVoxels },
+                       { "output_bounding_box_voxels", result.BoundingBoxVoxels },
+                       { "region_rounds", result.RegionRounds },
+                       { "uncovered_voxels", result.UncoveredVoxels },
+                       { "level_set_renormalized", result.LevelSetRenormalized } };
+  return report;
+}
+
+void
+PrintSparseSummary(std::ostream & out,
+                   const WarpSettings & settings,
+                   const SparseWarpOptions & options,
+                   const SparseWarpResult & result,
+                   const ConstraintReport & constraints,
+                   double largestResidual,
+                   const openvdb::GridBase & grid,
+                   double seconds)
+{
+  out << "foldfree warp: " << constraints.Residuals.size() << " landmark pairs, grid '" << grid.getName() << "' ("
+      << grid.type() << ", " << VDBGridClassName(grid.getGridClass()) << "), " << result.InputActiveVoxels
+      << " active voxels in, " << result.OutputActiveVoxels << " out (" << result.CandidateVoxels << " solved on, of a "
+      << result.BoundingBoxVoxels << "-voxel bounding box), kernel " << options.Deformation.Kernel.Describe() << "\n"
+      << (result.Converged ? "converged" : "NOT converged") << " after " << result.Iterations.size() << " iterations ("
+      << result.StopReason << "); max landmark residual " << std::setprecision(3) << largestResidual
+      << " mm (tolerance " << result.Tolerance << " mm)\n"
+      << "det J: min " << result.MinimumJacobianDeterminant << ", max " << result.MaximumJacobianDeterminant
+      << ", folded voxels " << result.FoldedVoxels << "\n"
+      << "time: region " << result.EstimateSeconds << " s, solve " << result.SolveSeconds << " s, resample "
+      << result.ResampleSeconds << " s, total " << seconds << " s\n";
+  PrintWrittenFiles(out,
+                    { { "warped grid", settings.Output },
+                      { "displacement", settings.DisplacementField },
+                      { "Jacobian determinant", settings.Jacobian },
+                      { "transform", settings.Transform },
+                      { "report", settings.Report } });
+}
+
+/** Non-zero, with the reason on `err`, when the region did not close or a landmark was not reached. */
+int
+SparseExitCode(const SparseWarpResult & result, double largestResidual, std::ostream & err)
+{
+  int exitCode = ExitSuccess;
+  if (result.UncoveredVoxels > 0)
+  {
+    err << "foldfree warp: the output region did not close after " << result.RegionRounds << " rounds ("
+        << result.UncoveredVoxels << " voxels next to it were not solved on); the output may miss part of the grid\n";
+    exitCode = ExitFailure;
+  }
+  if (!result.Converged)
+  {
+    err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
+        << " mm); the outputs are written and fold-free, but see the report\n";
+    exitCode = ExitFailure;
+  }
+  return exitCode;
+}
+} // namespace
+
 int
 RunSparseWarp(const WarpSettings & settings,
               const LandmarkPairs & landmarks,
@@ -138,146 +288,39 @@ RunSparseWarp(const WarpSettings & settings,
   {
     throw InputError(gridLabel + ": " + error.what());
   }
-
-  nlohmann::json residuals = nlohmann::json::array();
+  ConstraintReport constraints;
   double largestResidual = 0.0;
   for (Eigen::Index k = 0; k < fixed.rows(); ++k)
   {
-    const double residual = (result.Map.TransformPoint(fixed.row(k).transpose()) - moving.row(k).transpose()).norm();
-    largestResidual = std::max(largestResidual, residual);
-    residuals.push_back(
-      { { "landmark", k + 1 },
-        { "label", std::size_t(k) < landmarks.Labels.size() ? landmarks.Labels[std::size_t(k)] : std::string() },
-        { "residual_mm", residual } });
+    constraints.Residuals.push_back(
+      (result.Map.TransformPoint(fixed.row(k).transpose()) - moving.row(k).transpose()).norm());
+    largestResidual = std::max(largestResidual, constraints.Residuals.back());
   }
 
   const auto writeStart = Clock::now();
-  if (IsVDBPath(settings.Output))
-  {
-    WriteVDBGrids(staged.Stage(settings.Output), { result.Output });
-  }
-  else
-  {
-    WriteGridAsImage(*result.Output, staged.Stage(settings.Output), settings.Output);
-  }
-  if (!settings.Jacobian.empty())
-  {
-    if (IsVDBPath(settings.Jacobian))
-    {
-      WriteVDBGrids(staged.Stage(settings.Jacobian), { result.JacobianDeterminant });
-    }
-    else
-    {
-      WriteGridAsImage(*result.JacobianDeterminant, staged.Stage(settings.Jacobian), settings.Jacobian);
-    }
-  }
-  if (!settings.DisplacementField.empty())
-  {
-    WriteVDBGrids(staged.Stage(settings.DisplacementField), { result.Displacement });
-  }
-  nlohmann::json metadata = { { "kernel", options.Deformation.Kernel.Describe() },
-                              { "fixed_landmarks", fixedSource },
-                              { "moving_landmarks", movingSource },
-                              { "landmark_pairs", fixed.rows() },
-                              { "moving_image", settings.Moving },
-                              { "grid", grid->getName() },
-                              { "residual_mm", largestResidual } };
-  if (!settings.Transform.empty())
-  {
-    if (TransformOutputKind(settings.Transform, "--transform") == TransformFileKind::ITK)
-    {
-      WriteFoldoverFreeTransformFile<3>(result.Map, staged.Stage(settings.Transform), settings.Transform);
-    }
-    else
-    {
-      WriteCompositeMap<3>(staged.Stage(settings.Transform), result.Map, VersionString(), metadata.dump());
-    }
-  }
-  const double writeSeconds = SecondsSince(writeStart);
-
-  nlohmann::json report;
-  report["command"] = "warp";
-  report["version"] = VersionString();
-  report["moving"] = settings.Moving;
-  report["reference"] = settings.Moving;
-  report["fixed_landmarks"] = fixedSource;
-  report["moving_landmarks"] = movingSource;
-  report["dimension"] = 3;
-  report["voxels"] = result.OutputActiveVoxels;
-  report["landmark_pairs"] = fixed.rows();
-  report["kernel"] = options.Deformation.Kernel.Describe();
-  report["interpolation"] = settings.Interpolation;
-  report["safety_factor"] = options.Deformation.SafetyFactor;
-  report["tolerance_mm"] = result.Tolerance;
-  report["converged"] = result.Converged;
-  report["stop_reason"] = result.StopReason;
-  report["iterations"] = IterationRecordsJSON(result.Iterations, "residual_mm");
-  report["landmark_residuals"] = residuals;
-  report["max_landmark_residual_mm"] = largestResidual;
-  report["min_det_j"] = result.MinimumJacobianDeterminant;
-  report["max_det_j"] = result.MaximumJacobianDeterminant;
-  report["folded_voxels"] = result.FoldedVoxels;
-  report["digital_diffeomorphism"] = { { "mode", "off" }, { "why", "the finite-difference test needs a dense grid" } };
-  nlohmann::json gridList = nlohmann::json::array();
-  for (const VDBGridInformation & information : grids)
-  {
-    gridList.push_back(information.Name);
-  }
-  report["sparse"] = { { "grid", grid->getName() },
-                       { "grid_type", grid->type() },
-                       { "grid_class", VDBGridClassName(grid->getGridClass()) },
-                       { "grids_in_file", gridList },
-                       { "input_active_voxels", result.InputActiveVoxels },
-                       { "candidate_voxels", result.CandidateVoxels },
-                       { "output_active_voxels", result.OutputActiveVoxels },
-                       { "output_bounding_box_voxels", result.BoundingBoxVoxels },
-                       { "region_rounds", result.RegionRounds },
-                       { "uncovered_voxels", result.UncoveredVoxels },
-                       { "level_set_renormalized", result.LevelSetRenormalized } };
-  report["outputs"] = { { "image", settings.Output },
-                        { "displacement_field", settings.DisplacementField },
-                        { "jacobian", settings.Jacobian },
-                        { "transform", settings.Transform } };
-  report["seconds"] = { { "read", readSeconds },          { "region_estimate", result.EstimateSeconds },
-                        { "solve", result.SolveSeconds }, { "resample", result.ResampleSeconds },
-                        { "write", writeSeconds },        { "total", SecondsSince(start) } };
+  const nlohmann::json metadata = { { "kernel", options.Deformation.Kernel.Describe() },
+                                    { "fixed_landmarks", fixedSource },
+                                    { "moving_landmarks", movingSource },
+                                    { "landmark_pairs", fixed.rows() },
+                                    { "moving_image", settings.Moving },
+                                    { "grid", grid->getName() },
+                                    { "residual_mm", largestResidual } };
+  WriteSparseOutputs(settings, result, metadata, staged);
+  nlohmann::json report = WarpReportEnvelope(settings, fixedSource, movingSource);
+  report.update(SparseWarpReport(options, result, constraints, landmarks.Labels, grids, *grid));
+  report["seconds"] = { { "read", readSeconds },
+                        { "region_estimate", result.EstimateSeconds },
+                        { "solve", result.SolveSeconds },
+                        { "resample", result.ResampleSeconds },
+                        { "write", SecondsSince(writeStart) },
+                        { "total", SecondsSince(start) } };
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
   }
   staged.Commit();
-
-  out << "foldfree warp: " << fixed.rows() << " landmark pairs, grid '" << grid->getName() << "' (" << grid->type()
-      << ", " << VDBGridClassName(grid->getGridClass()) << "), " << result.InputActiveVoxels << " active voxels in, "
-      << result.OutputActiveVoxels << " out (" << result.CandidateVoxels << " solved on, of a "
-      << result.BoundingBoxVoxels << "-voxel bounding box), kernel " << options.Deformation.Kernel.Describe() << "\n"
-      << (result.Converged ? "converged" : "NOT converged") << " after " << result.Iterations.size() << " iterations ("
-      << result.StopReason << "); max landmark residual " << std::setprecision(3) << largestResidual
-      << " mm (tolerance " << result.Tolerance << " mm)\n"
-      << "det J: min " << result.MinimumJacobianDeterminant << ", max " << result.MaximumJacobianDeterminant
-      << ", folded voxels " << result.FoldedVoxels << "\n"
-      << "time: region " << result.EstimateSeconds << " s, solve " << result.SolveSeconds << " s, resample "
-      << result.ResampleSeconds << " s, total " << SecondsSince(start) << " s\n";
-  PrintWrittenFiles(out,
-                    { { "warped grid", settings.Output },
-                      { "displacement", settings.DisplacementField },
-                      { "Jacobian determinant", settings.Jacobian },
-                      { "transform", settings.Transform },
-                      { "report", settings.Report } });
-  int exitCode = ExitSuccess;
-  if (result.UncoveredVoxels > 0)
-  {
-    err << "foldfree warp: the output region did not close after " << result.RegionRounds << " rounds ("
-        << result.UncoveredVoxels << " voxels next to it were not solved on); the output may miss part of the grid\n";
-    exitCode = ExitFailure;
-  }
-  if (!result.Converged)
-  {
-    err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
-        << " mm); the outputs are written and fold-free, but see the report\n";
-    exitCode = ExitFailure;
-  }
-  return exitCode;
+  PrintSparseSummary(out, settings, options, result, constraints, largestResidual, *grid, SecondsSince(start));
+  return SparseExitCode(result, largestResidual, err);
 }
 
 void

@@ -8,13 +8,17 @@
 #include "ffImageCommandSupport.h"
 #include "ffInputError.h"
 #include "ffLandmarkFileIO.h"
+#include "ffReportJSON.h"
 #include "ffTransformInput.h"
+#include "ffVersion.h"
 
 #include "ffCommandLine.h"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -32,6 +36,7 @@ struct TransformPointsSettings
   std::string Points;
   std::string Output;
   std::string Reference;
+  std::string Report;
   std::string CoordinateSystemName; // "" = the output format's default
   std::string TransformixPointName{ "input" };
   bool AntsCsv{ false };
@@ -184,27 +189,10 @@ MapThroughITK(const TransformPointsSettings & settings, TransformInputKind kind,
   }
   return result;
 }
-} // namespace
-
-int
-RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+/** The options of `foldfree transform-points`, bound to `settings`. */
+void
+AddTransformPointsOptions(CLI::App & app, TransformPointsSettings & settings)
 {
-  TransformPointsSettings settings;
-  CLI::App app{
-    "Map points through a transform saved by `foldfree warp --transform T.json` (Documentation/TransformFile.md),\n"
-    "an ITK transform file (.h5, .tfm, .txt, .mat: affine, BSpline, displacement field, composite, FoldFree's\n"
-    "FoldoverFreeRBFTransform; what ANTs and Slicer write) or a displacement field image (.nii, .nii.gz, .mha, .mhd,\n"
-    ".nrrd: u(x) = T(x) - x in LPS mm, ITK/ANTs/Slicer/FoldFree, linear interpolation, u = 0 outside its grid),\n"
-    "or through its inverse. The kind is recognised from the file's content and extension.\n"
-    "Direction: T follows ITK's convention, it maps fixed-space (output-grid) points to moving-space points, so a\n"
-    "fixed landmark goes to its moving landmark. --inverse maps moving-space points back to fixed space (the steps\n"
-    "are undone last to first, each by Newton's method to --tolerance; ITK transforms use their own inverse where\n"
-    "they have one (affine), fields and the rest are inverted per point by Newton's method on T(x) = y; points that\n"
-    "do not converge are an error naming them, and nothing is written).\n"
-    "Coordinates are ITK physical space (LPS, mm) inside; Slicer .fcsv/.mrk.json files are read as RAS unless their\n"
-    "header says LPS. Labels are kept, in the same order.",
-    "foldfree transform-points"
-  };
   app
     .add_option("-t,--transform",
                 settings.Transform,
@@ -252,9 +240,173 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
                 "With --inverse: undo each step until the point maps to within this distance (mm) of its target")
     ->capture_default_str()
     ->check(PositiveNumber);
-  app.add_flag("-f,--force", settings.Force, "Overwrite an existing output file");
+  app.add_option("-r,--report",
+                 settings.Report,
+                 "JSON report: the transform and its kind, the direction, the number of points, the largest "
+                 "displacement");
+  app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
   app.add_flag("-q,--quiet", settings.Quiet, "Do not print the summary line");
+}
 
+/** The points of --points (a transformix file's input or output points; .pts indices on --reference's grid). */
+LandmarkSet
+ReadInputPoints(const TransformPointsSettings & settings)
+{
+  ImageGeometry geometry;
+  if (!settings.Reference.empty())
+  {
+    geometry = ReadImageInformation(settings.Reference, "--reference").Geometry;
+  }
+  try
+  {
+    return ReadLandmarkSet(settings.Points,
+                           settings.Reference.empty() ? nullptr : &geometry,
+                           LowerCase(settings.TransformixPointName) == "output" ? TransformixPoint::Output
+                                                                                : TransformixPoint::Input);
+  }
+  catch (const InputError & error)
+  {
+    throw InputError(std::string("--points ") + error.what());
+  }
+}
+
+/** The dimension of a FoldFree JSON map (read before the points, so that a bad map is reported first); 0 for the
+ * other kinds. */
+unsigned int
+JSONMapDimension(const TransformPointsSettings & settings, TransformInputKind kind)
+{
+  if (kind != TransformInputKind::CompositeMapJSON)
+  {
+    return 0;
+  }
+  try
+  {
+    return ReadCompositeMapInfo(settings.Transform).Dimension;
+  }
+  catch (const InputError & error)
+  {
+    throw InputError(std::string("--transform ") + error.what());
+  }
+}
+
+/** Maps the points through the kind of transform --transform holds. */
+MappedPoints
+MapInputPoints(const TransformPointsSettings & settings,
+               TransformInputKind kind,
+               unsigned int mapDimension,
+               const LandmarkSet & input)
+{
+  if (kind != TransformInputKind::CompositeMapJSON)
+  {
+    return MapThroughITK(settings, kind, input);
+  }
+  return mapDimension == 2 ? MapPoints<2>(settings, input) : MapPoints<3>(settings, input);
+}
+
+/** The mapped points with the input's labels, and ANTs' t column where the output is a CSV that carries it. */
+LandmarkSet
+OutputPoints(const TransformPointsSettings & settings, const LandmarkSet & input, const MappedPoints & mapped)
+{
+  LandmarkSet output;
+  output.Points = mapped.Points;
+  output.Labels = input.Labels;
+  // ANTs' t column goes through unchanged (antsApplyTransformsToPoints does the same in 2-D and 3-D).
+  const bool csvOutput = HasExtension(settings.Output, ".csv") || HasExtension(settings.Output, ".txt");
+  if (csvOutput && input.Times.size() == input.Points.rows())
+  {
+    output.Times = input.Times;
+  }
+  else if (settings.AntsCsv)
+  {
+    output.Times = Eigen::VectorXd::Zero(input.Points.rows());
+  }
+  return output;
+}
+
+/** The report (Documentation/foldfree-report.schema.json): the envelope and what the points went through. */
+nlohmann::json
+TransformPointsReport(const TransformPointsSettings & settings,
+                      TransformInputKind kind,
+                      const MappedPoints & mapped,
+                      Eigen::Index points,
+                      CoordinateSystem system)
+{
+  nlohmann::json report = ReportEnvelope("transform-points", VersionString());
+  report["inputs"] = { { "transform", settings.Transform },
+                       { "points", settings.Points },
+                       { "reference",
+                         settings.Reference.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Reference) } };
+  report["outputs"] = { { "points", settings.Output } };
+  report["transform_kind"] = TransformInputKindName(kind);
+  report["transform"] = mapped.Description;
+  report["dimension"] = mapped.Dimension;
+  report["direction"] = settings.Inverse ? "inverse" : "forward";
+  report["numerical_inverse"] = mapped.NumericalInverse;
+  report["inverse_tolerance"] = settings.Inverse ? nlohmann::json(settings.Tolerance) : nlohmann::json(nullptr);
+  report["points"] = points;
+  report["points_outside_field"] = mapped.PointsOutsideField;
+  report["max_displacement"] = ReportNumber(mapped.MaximumDisplacement);
+  report["coordinate_system"] = system == CoordinateSystem::RAS ? "RAS" : "LPS";
+  return report;
+}
+
+void
+PrintTransformPointsSummary(std::ostream & out,
+                            std::ostream & err,
+                            const TransformPointsSettings & settings,
+                            const LandmarkSet & input,
+                            const LandmarkSet & output,
+                            const MappedPoints & mapped,
+                            CoordinateSystem system)
+{
+  if (!settings.Quiet)
+  {
+    out << "foldfree transform-points: " << input.Points.rows() << (input.Points.rows() == 1 ? " point" : " points")
+        << " mapped " << (settings.Inverse ? "through the inverse (moving -> fixed)" : "forward (fixed -> moving)")
+        << " by the " << mapped.Description << " '" << settings.Transform << "'"
+        << (mapped.NumericalInverse ? " (inverted per point by Newton's method)" : "") << "; max displacement "
+        << std::setprecision(4) << mapped.MaximumDisplacement << " mm; wrote '" << settings.Output << "' ("
+        << (system == CoordinateSystem::RAS ? "RAS" : "LPS") << (output.Times.size() != 0 ? ", ANTs x,y,z,t" : "")
+        << ")\n";
+  }
+  // Warnings, also with --quiet.
+  if (mapped.PointsOutsideField > 0)
+  {
+    err << "foldfree transform-points: note: " << mapped.PointsOutsideField << " of " << input.Points.rows()
+        << " points of '" << settings.Points
+        << "' lie outside the displacement field's grid, where the displacement is 0 (as in ITK and ANTs)\n";
+  }
+  const bool labelsLeftOut =
+    output.Times.size() != 0 && !LabelsAreNumbers(output.Labels) &&
+    std::any_of(output.Labels.begin(), output.Labels.end(), [](const std::string & label) { return !label.empty(); });
+  if (labelsLeftOut)
+  {
+    err << "foldfree transform-points: note: the labels were left out of the ANTs CSV '" << settings.Output
+        << "' (ANTs reads numeric columns only)\n";
+  }
+}
+} // namespace
+
+int
+RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  TransformPointsSettings settings;
+  CLI::App app{
+    "Map points through a transform saved by `foldfree warp --transform T.json` (Documentation/TransformFile.md),\n"
+    "an ITK transform file (.h5, .tfm, .txt, .mat: affine, BSpline, displacement field, composite, FoldFree's\n"
+    "FoldoverFreeRBFTransform; what ANTs and Slicer write) or a displacement field image (.nii, .nii.gz, .mha, .mhd,\n"
+    ".nrrd: u(x) = T(x) - x in LPS mm, ITK/ANTs/Slicer/FoldFree, linear interpolation, u = 0 outside its grid),\n"
+    "or through its inverse. The kind is recognised from the file's content and extension.\n"
+    "Direction: T follows ITK's convention, it maps fixed-space (output-grid) points to moving-space points, so a\n"
+    "fixed landmark goes to its moving landmark. --inverse maps moving-space points back to fixed space (the steps\n"
+    "are undone last to first, each by Newton's method to --tolerance; ITK transforms use their own inverse where\n"
+    "they have one (affine), fields and the rest are inverted per point by Newton's method on T(x) = y; points that\n"
+    "do not converge are an error naming them, and nothing is written).\n"
+    "Coordinates are ITK physical space (LPS, mm) inside; Slicer .fcsv/.mrk.json files are read as RAS unless their\n"
+    "header says LPS. Labels are kept, in the same order.",
+    "foldfree transform-points"
+  };
+  AddTransformPointsOptions(app, settings);
   if (const auto done = ParseCommandLine(app, args, out, err))
   {
     return *done;
@@ -265,6 +417,7 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
     err,
     [&]() -> int
     {
+      const auto start = std::chrono::steady_clock::now();
       const PointFormat format = OutputFormat(settings.Output);
       const std::string systemName = LowerCase(settings.CoordinateSystemName);
       if (format == PointFormat::LPSOnly && systemName == "ras")
@@ -282,84 +435,29 @@ RunTransformPointsCommand(const std::vector<std::string> & args, std::ostream & 
         return ExitUsage;
       }
       CheckOutputPath(settings.Output, settings.Force, "--output");
-      CheckDistinctPaths({ settings.Transform, settings.Points, settings.Reference }, { settings.Output });
+      if (!settings.Report.empty())
+      {
+        CheckOutputPath(settings.Report, settings.Force, "--report");
+      }
+      CheckDistinctPaths({ settings.Transform, settings.Points, settings.Reference },
+                         { settings.Output, settings.Report });
       const TransformInputKind kind = DetectTransformInputKind(settings.Transform, "--transform");
-      CompositeMapFileInfo info;
-      if (kind == TransformInputKind::CompositeMapJSON)
+      const unsigned int mapDimension = JSONMapDimension(settings, kind);
+      const LandmarkSet input = ReadInputPoints(settings);
+      const MappedPoints mapped = MapInputPoints(settings, kind, mapDimension, input);
+      const LandmarkSet output = OutputPoints(settings, input, mapped);
+      // WriteLandmarkSet validates everything first and writes through a temporary file it renames into place, so a
+      // failure leaves no file (and its messages name the real path, not a staged one).
+      StagedOutputs staged;
+      if (!settings.Report.empty())
       {
-        try
-        {
-          info = ReadCompositeMapInfo(settings.Transform);
-        }
-        catch (const InputError & error)
-        {
-          throw InputError(std::string("--transform ") + error.what());
-        }
+        nlohmann::json report = TransformPointsReport(settings, kind, mapped, input.Points.rows(), system);
+        report["seconds"] = { { "total", SecondsSince(start) } };
+        WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
       }
-      ImageGeometry geometry;
-      if (!settings.Reference.empty())
-      {
-        geometry = ReadImageInformation(settings.Reference, "--reference").Geometry;
-      }
-      LandmarkSet input;
-      try
-      {
-        input = ReadLandmarkSet(settings.Points,
-                                settings.Reference.empty() ? nullptr : &geometry,
-                                LowerCase(settings.TransformixPointName) == "output" ? TransformixPoint::Output
-                                                                                     : TransformixPoint::Input);
-      }
-      catch (const InputError & error)
-      {
-        throw InputError(std::string("--points ") + error.what());
-      }
-
-      const MappedPoints mapped = kind != TransformInputKind::CompositeMapJSON ? MapThroughITK(settings, kind, input)
-                                  : info.Dimension == 2                        ? MapPoints<2>(settings, input)
-                                                                               : MapPoints<3>(settings, input);
-      LandmarkSet output;
-      output.Points = mapped.Points;
-      output.Labels = input.Labels;
-      // ANTs' t column goes through unchanged (antsApplyTransformsToPoints does the same in 2-D and 3-D).
-      const bool csvOutput = HasExtension(settings.Output, ".csv") || HasExtension(settings.Output, ".txt");
-      if (csvOutput && input.Times.size() == input.Points.rows())
-      {
-        output.Times = input.Times;
-      }
-      else if (settings.AntsCsv)
-      {
-        output.Times = Eigen::VectorXd::Zero(input.Points.rows());
-      }
-      const bool labelsLeftOut = output.Times.size() != 0 && !LabelsAreNumbers(output.Labels) &&
-                                 std::any_of(output.Labels.begin(),
-                                             output.Labels.end(),
-                                             [](const std::string & label) { return !label.empty(); });
-      // One output: WriteLandmarkSet validates everything first and writes through a temporary file it renames into
-      // place, so a failure leaves no file (and its messages name the real path, not a staged one).
       WriteLandmarkSet(settings.Output, output, system);
-
-      if (!settings.Quiet)
-      {
-        out << "foldfree transform-points: " << input.Points.rows() << (input.Points.rows() == 1 ? " point" : " points")
-            << " mapped " << (settings.Inverse ? "through the inverse (moving -> fixed)" : "forward (fixed -> moving)")
-            << " by the " << mapped.Description << " '" << settings.Transform << "'"
-            << (mapped.NumericalInverse ? " (inverted per point by Newton's method)" : "") << "; max displacement "
-            << std::setprecision(4) << mapped.MaximumDisplacement << " mm; wrote '" << settings.Output << "' ("
-            << (system == CoordinateSystem::RAS ? "RAS" : "LPS") << (output.Times.size() != 0 ? ", ANTs x,y,z,t" : "")
-            << ")\n";
-      }
-      // Warnings, also with --quiet.
-      if (mapped.PointsOutsideField > 0)
-      {
-        err << "foldfree transform-points: note: " << mapped.PointsOutsideField << " of " << input.Points.rows()
-            << " points of '" << settings.Points
-            << "' lie outside the displacement field's grid, where the displacement is 0 (as in ITK and ANTs)\n";
-      }
-      if (labelsLeftOut)
-      {
-        err << "foldfree transform-points: note: the labels were left out of the ANTs CSV '" << settings.Output
-            << "' (ANTs reads numeric columns only)\n";
-      }
+      staged.Commit();
+      PrintTransformPointsSummary(out, err, settings, input, output, mapped, system);
       return ExitSuccess;
     });
 }

@@ -10,6 +10,8 @@
 #include "ffImageIO.h"
 #include "ffInputError.h"
 #include "ffIterationReport.h"
+#include "ffLandmarkImageWarp.h"
+#include "ffReportJSON.h"
 #include "ffLandmarkFileIO.h"
 #include "ffVersion.h"
 #ifdef FOLDFREE_HAS_SPARSE
@@ -20,11 +22,6 @@
 #  include "ffWarpSnapshots.h"
 #endif
 
-#include "itkBSplineInterpolateImageFunction.h"
-#include "itkFoldoverFreeLandmarkWarpImageFilter.h"
-#include "itkImageRegionIteratorWithIndex.h"
-#include "itkLinearInterpolateImageFunction.h"
-#include "itkNearestNeighborInterpolateImageFunction.h"
 
 #include "ffCommandLine.h"
 
@@ -33,6 +30,7 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <iomanip>
 #include <memory>
@@ -117,30 +115,34 @@ CertificateSummaryLine(const TFilter & filter)
   return text.str() + "\n";
 }
 
+/** The landmark pairs of a warp as ITK points, with the files they came from (named in errors and the report). */
+/** The certified domain of the map itself, as the JSON map file's metadata records it. */
 template <unsigned int VDimension>
-int
-RunWarp(const WarpSettings & settings,
-        const LandmarkPairs & landmarks,
-        const FoldoverFreeDeformationOptions & baseOptions,
-        const ImageInformation & movingInformation,
-        std::ostream & out,
-        std::ostream & err)
+nlohmann::json
+CertifiedDomainJSON(const LandmarkImageWarpResult<VDimension> & result)
 {
-  using ImageType = itk::Image<float, VDimension>;
-  using FilterType = itk::FoldoverFreeLandmarkWarpImageFilter<ImageType, ImageType, float>;
-  const auto start = Clock::now();
-  StagedOutputs staged;
+  return nlohmann::json::parse(
+    CertificateSummaryJSON(result.Filter->GetTransform()->GetCompositeMap().GetCertificate()));
+}
 
-  const typename ImageType::Pointer moving = ReadImage<ImageType>(settings.Moving, "--moving");
-  typename ImageType::Pointer reference;
-  if (!settings.Reference.empty())
-  {
-    reference = ReadImage<ImageType>(settings.Reference, "--reference");
-  }
-  const std::string fixedSource = settings.Landmarks.empty() ? settings.FixedLandmarks : settings.Landmarks;
-  const std::string movingSource = settings.Landmarks.empty() ? settings.MovingLandmarks : settings.Landmarks;
-  const auto fixed = ToITKPoints<VDimension>(landmarks.Fixed, fixedSource);
-  const auto target = ToITKPoints<VDimension>(landmarks.Moving, movingSource);
+template <unsigned int VDimension>
+struct WarpLandmarks
+{
+  std::vector<itk::Point<double, VDimension>> Fixed;
+  std::vector<itk::Point<double, VDimension>> Target;
+  std::string FixedSource;
+  std::string MovingSource;
+};
+
+template <unsigned int VDimension>
+WarpLandmarks<VDimension>
+CheckedWarpLandmarks(const WarpSettings & settings, const LandmarkPairs & landmarks)
+{
+  WarpLandmarks<VDimension> result;
+  result.FixedSource = settings.Landmarks.empty() ? settings.FixedLandmarks : settings.Landmarks;
+  result.MovingSource = settings.Landmarks.empty() ? settings.MovingLandmarks : settings.Landmarks;
+  result.Fixed = ToITKPoints<VDimension>(landmarks.Fixed, result.FixedSource);
+  result.Target = ToITKPoints<VDimension>(landmarks.Moving, result.MovingSource);
   try
   {
     ValidateConstraintPairs<VDimension>(landmarks.Fixed.leftCols(VDimension), landmarks.Moving.leftCols(VDimension));
@@ -148,91 +150,70 @@ RunWarp(const WarpSettings & settings,
   catch (const InputError & error)
   {
     // The solver's message names the points (1-based rows); this names the files they came from.
-    throw InputError(
-      (fixedSource == movingSource ? "'" + fixedSource + "'" : "'" + fixedSource + "' and '" + movingSource + "'") +
-      ": " + error.what());
+    const std::string & fixed = result.FixedSource;
+    const std::string & moving = result.MovingSource;
+    throw InputError((fixed == moving ? "'" + fixed + "'" : "'" + fixed + "' and '" + moving + "'") + ": " +
+                     error.what());
   }
-  const double readSeconds = SecondsSince(start);
+  return result;
+}
 
-  auto filter = FilterType::New();
-  filter->SetMovingImage(moving);
-  if (reference)
-  {
-    filter->SetReferenceImage(reference);
-    filter->UseReferenceImageOn();
-  }
-  filter->SetFixedLandmarks(fixed);
-  filter->SetMovingLandmarks(target);
-  filter->SetDefaultPixelValue(static_cast<float>(settings.DefaultValue));
-  if (settings.Interpolation == "nearest")
-  {
-    filter->SetInterpolator(itk::NearestNeighborInterpolateImageFunction<ImageType, double>::New());
-  }
-  else if (settings.Interpolation == "bspline")
-  {
-    filter->SetInterpolator(itk::BSplineInterpolateImageFunction<ImageType, double, double>::New());
-  }
-  FoldoverFreeDeformationOptions options = baseOptions;
-  if (settings.Tolerance)
-  {
-    options.Tolerance = *settings.Tolerance;
-  }
+/** The library's warp, its landmark errors naming the file the landmark came from. */
+template <unsigned int VDimension>
+LandmarkImageWarpResult<VDimension>
+SolveWarp(const WarpSettings & settings,
+          const WarpLandmarks<VDimension> & landmarks,
+          const LandmarkImageWarpSettings & warpSettings,
+          const itk::Image<float, VDimension> * moving,
+          const itk::Image<float, VDimension> * reference,
+          std::ostream & err)
+{
   std::unique_ptr<ProgressBar> progress;
+  std::function<void(const IterationRecord &)> observer;
+  std::function<void(double)> onProgress;
   if (!settings.Quiet)
   {
     progress = std::make_unique<ProgressBar>(err, "foldfree warp");
-    ObserveProgress(*progress, filter);
-  }
-  if (!settings.Quiet)
-  {
-    options.Observer = [&err, &progress](const IterationRecord & record)
+    observer = [&err, &progress](const IterationRecord & record)
     { ProgressLine(err, WarpIterationLine(record), progress.get()); };
+    onProgress = [&progress](double fraction) { progress->Update(fraction); };
   }
-  filter->SetOptions(options);
-  filter->SetEnforceDigitalDiffeomorphism(settings.DigitalDiffeomorphism == "enforce");
-  filter->SetRepairDigitalFolds(settings.DigitalDiffeomorphism == "repair");
   try
   {
-    filter->Update();
+    return WarpImageWithLandmarks<VDimension>(
+      moving, reference, landmarks.Fixed, landmarks.Target, warpSettings, observer, onProgress);
   }
   catch (const itk::ExceptionObject & error)
   {
     // The filter's checks of the landmarks against the images name the landmark: add the file it came from.
     const std::string message = ITKErrorMessage(error);
     const bool aboutLandmarks = message.rfind("fixed landmark", 0) == 0 || message.rfind("moving landmark", 0) == 0;
-    throw InputError(
-      aboutLandmarks ? "'" + (message.rfind("fixed", 0) == 0 ? fixedSource : movingSource) + "': " + message : message);
+    const std::string & source = message.rfind("fixed", 0) == 0 ? landmarks.FixedSource : landmarks.MovingSource;
+    throw InputError(aboutLandmarks ? "'" + source + "': " + message : message);
   }
-  progress.reset();
+}
 
-  const auto * transform = filter->GetTransform();
-  // The tolerance the filter solved with (its default is 1e-3 of the smallest output spacing).
-  const double tolerance = transform->GetOptions().Tolerance;
-  // Residuals from the map itself at the landmarks: sampling the field would be off where it bends (DESIGN.md).
-  nlohmann::json residuals = nlohmann::json::array();
-  double largestResidual = 0.0;
-  for (std::size_t k = 0; k < fixed.size(); ++k)
-  {
-    const double residual = transform->TransformPoint(fixed[k]).EuclideanDistanceTo(target[k]);
-    largestResidual = std::max(largestResidual, residual);
-    residuals.push_back({ { "landmark", k + 1 },
-                          { "label", k < landmarks.Labels.size() ? landmarks.Labels[k] : std::string() },
-                          { "residual_mm", residual } });
-  }
-
-  const auto writeStart = Clock::now();
+/** Writes the image, field, det J, transform files and inverse field the options name, staged. */
+template <unsigned int VDimension>
+void
+WriteWarpOutputs(const WarpSettings & settings,
+                 const LandmarkImageWarpResult<VDimension> & result,
+                 const ImageInformation & movingInformation,
+                 const nlohmann::json & metadata,
+                 StagedOutputs & staged)
+{
+  auto * filter = result.Filter.GetPointer();
   // A .vdb output of a dense warp: the sparse grid of its voxels (checked before the work: 3-D, Sparse module).
-  const auto writeVolume =
-    [&staged](const auto * image, const std::string & path, const char * gridName, float background)
+  const auto writeVolume = [&staged](const auto * image, const std::string & path, const char * grid, float background)
   {
 #ifdef FOLDFREE_HAS_SPARSE
     if constexpr (VDimension == 3)
     {
-      WriteImageAsVDB(image, staged.Stage(path), path, gridName, background);
+      WriteImageAsVDB(image, staged.Stage(path), path, grid, background);
       return;
     }
 #endif
-    (void)image, (void)background, (void)gridName;
+    (void)image, (void)background, (void)grid;
     throw InputError(path + ": cannot write a .vdb here");
   };
   if (LowerCaseExtension(settings.Output) == ".vdb")
@@ -243,9 +224,22 @@ RunWarp(const WarpSettings & settings,
   {
     WriteImage(filter->GetOutput(), staged.Stage(settings.Output), movingInformation, settings.Output);
   }
-  if (!settings.DisplacementField.empty())
+  const auto writeField = [&staged](const auto * field, const std::string & path, const std::string & transformPath)
   {
-    WriteImage(filter->GetDisplacementField(), staged.Stage(settings.DisplacementField), settings.DisplacementField);
+    if (!path.empty())
+    {
+      WriteImage(field, staged.Stage(path), path);
+    }
+    if (!transformPath.empty())
+    {
+      WriteDisplacementFieldTransformFile(field, staged.Stage(transformPath), transformPath);
+    }
+  };
+  writeField(filter->GetDisplacementField(), settings.DisplacementField, settings.DisplacementTransform);
+  if (result.InverseField)
+  {
+    writeField(
+      result.InverseField.GetPointer(), settings.InverseDisplacementField, settings.InverseDisplacementTransform);
   }
   if (!settings.Jacobian.empty())
   {
@@ -258,141 +252,48 @@ RunWarp(const WarpSettings & settings,
       WriteImage(filter->GetJacobianDeterminantImage(), staged.Stage(settings.Jacobian), settings.Jacobian);
     }
   }
-  if (!settings.DisplacementTransform.empty())
-  {
-    WriteDisplacementFieldTransformFile(
-      filter->GetDisplacementField(), staged.Stage(settings.DisplacementTransform), settings.DisplacementTransform);
-  }
-  double inverseSeconds = 0.0;
-  Eigen::Index inverseFailures = 0;
-  if (!settings.InverseDisplacementField.empty() || !settings.InverseDisplacementTransform.empty())
-  {
-    const auto inverseStart = Clock::now();
-    const auto inverseField =
-      InverseDisplacementField<VDimension>(transform->GetCompositeMap(), moving.GetPointer(), 1e-10, inverseFailures);
-    inverseSeconds = SecondsSince(inverseStart);
-    if (!settings.InverseDisplacementField.empty())
-    {
-      WriteImage(
-        inverseField.GetPointer(), staged.Stage(settings.InverseDisplacementField), settings.InverseDisplacementField);
-    }
-    if (!settings.InverseDisplacementTransform.empty())
-    {
-      WriteDisplacementFieldTransformFile(inverseField.GetPointer(),
-                                          staged.Stage(settings.InverseDisplacementTransform),
-                                          settings.InverseDisplacementTransform);
-    }
-  }
-  nlohmann::json metadata = { { "kernel", options.Kernel.Describe() }, { "fixed_landmarks", fixedSource },
-                              { "moving_landmarks", movingSource },    { "landmark_pairs", fixed.size() },
-                              { "moving_image", settings.Moving },     { "residual_mm", largestResidual } };
-  metadata["certifiedDomain"] =
-    nlohmann::json::parse(CertificateSummaryJSON(transform->GetCompositeMap().GetCertificate()));
   if (!settings.Transform.empty())
   {
+    const auto & map = filter->GetTransform()->GetCompositeMap();
     if (TransformOutputKind(settings.Transform, "--transform") == TransformFileKind::ITK)
     {
-      WriteFoldoverFreeTransformFile<VDimension>(
-        transform->GetCompositeMap(), staged.Stage(settings.Transform), settings.Transform);
+      WriteFoldoverFreeTransformFile<VDimension>(map, staged.Stage(settings.Transform), settings.Transform);
     }
     else
     {
-      WriteCompositeMap<VDimension>(
-        staged.Stage(settings.Transform), transform->GetCompositeMap(), VersionString(), metadata.dump());
+      WriteCompositeMap<VDimension>(staged.Stage(settings.Transform), map, VersionString(), metadata.dump());
     }
   }
-  const double writeSeconds = SecondsSince(writeStart);
+}
 
-  const auto & output = *filter->GetOutput();
-  const std::size_t voxels = output.GetLargestPossibleRegion().GetNumberOfPixels();
-  nlohmann::json report;
-  report["command"] = "warp";
-  report["version"] = VersionString();
-  report["moving"] = settings.Moving;
-  report["reference"] = settings.Reference.empty() ? settings.Moving : settings.Reference;
-  report["fixed_landmarks"] = fixedSource;
-  report["moving_landmarks"] = movingSource;
-  report["dimension"] = VDimension;
-  report["voxels"] = voxels;
-  report["landmark_pairs"] = fixed.size();
-  report["kernel"] = options.Kernel.Describe();
-  report["interpolation"] = settings.Interpolation;
-  report["safety_factor"] = options.SafetyFactor;
-  report["tolerance_mm"] = tolerance;
-  report["converged"] = filter->GetConverged();
-  report["stop_reason"] = filter->GetStopReason();
-  report["iterations"] = IterationRecordsJSON(filter->GetIterations(), "residual_mm");
-  report["landmark_residuals"] = residuals;
-  report["max_landmark_residual_mm"] = largestResidual;
-  report["min_det_j"] = filter->GetMinimumJacobianDeterminant();
-  report["max_det_j"] = filter->GetMaximumJacobianDeterminant();
-  report["folded_voxels"] = filter->GetCentralDifferenceFoldedVoxels();
-  report["analytic_folded_voxels"] = filter->GetFoldedVoxels();
-  report["written_field"] = { { "central_difference_folded_voxels", filter->GetCentralDifferenceFoldedVoxels() },
-                              { "min_det_j", filter->GetMinimumCentralDifferenceJacobianDeterminant() },
-                              { "max_det_j", filter->GetMaximumCentralDifferenceJacobianDeterminant() },
-                              { "strict_test_failures", filter->GetDigitallyFoldedVoxels() } };
-  const auto & digital = filter->GetDigitalDiffeomorphismStatistics();
-  report["digital_diffeomorphism"] = { { "mode", settings.DigitalDiffeomorphism },
-                                       { "repaired", filter->GetRepaired() },
-                                       { "folded_voxels", filter->GetDigitallyFoldedVoxels() },
-                                       { "halvings", digital.Halvings },
-                                       { "unconstrained_steps", digital.UnconstrainedSteps } };
-  report["certificate"] = nlohmann::json::parse(CertificateSummaryJSON(filter->GetCertificate()));
-  if (!settings.InverseDisplacementField.empty() || !settings.InverseDisplacementTransform.empty())
-  {
-    report["inverse_failures"] = inverseFailures;
-  }
-  report["outputs"] = { { "image", settings.Output },
-                        { "displacement_field", settings.DisplacementField },
-                        { "inverse_displacement_field", settings.InverseDisplacementField },
-                        { "jacobian", settings.Jacobian },
-                        { "transform", settings.Transform },
-                        { "displacement_transform", settings.DisplacementTransform },
-                        { "inverse_displacement_transform", settings.InverseDisplacementTransform } };
-  report["seconds"] = { { "read", readSeconds },
-                        { "solve", filter->GetSolveSeconds() },
-                        { "resample", filter->GetResampleSeconds() },
-                        { "inverse", inverseSeconds },
-                        { "write", writeSeconds },
-                        { "total", SecondsSince(start) } };
-  std::vector<std::string> snapshots;
-#ifdef FOLDFREE_HAS_VISUALIZATION
-  if (!settings.Snapshots.empty())
-  {
-    if constexpr (VDimension == 3)
-    {
-      const auto snapshotStart = Clock::now();
-      WarpSnapshotOptions snapshotOptions;
-      snapshotOptions.Threshold = settings.SnapshotThreshold;
-      snapshots = WriteWarpSnapshots(settings.Snapshots,
-                                     ScalarVolumeFromImage(filter->GetOutput()),
-                                     ScalarVolumeFromImage(filter->GetJacobianDeterminantImage()),
-                                     landmarks.Fixed,
-                                     snapshotOptions,
-                                     staged);
-      report["seconds"]["snapshots"] = SecondsSince(snapshotStart);
-    }
-  }
-  report["outputs"]["snapshots"] = snapshots;
-#endif
-  if (!settings.Report.empty())
-  {
-    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
-  }
-  staged.Commit();
+/** A path option in the report's inputs/outputs: null when not given. */
+nlohmann::json
+PathOrNull(const std::string & path)
+{
+  return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+}
 
-  out << "foldfree warp: " << fixed.size() << " landmark pairs, " << voxels << " voxels, kernel "
-      << options.Kernel.Describe() << (movingInformation.Colour ? " (colour image warped as its luminance)" : "")
-      << "\n"
-      << (filter->GetConverged() ? "converged" : "NOT converged") << " after " << filter->GetIterations().size()
-      << " iterations (" << filter->GetStopReason() << "); max landmark residual " << std::setprecision(3)
-      << largestResidual << " mm (tolerance " << tolerance << " mm)\n"
-      << "det J (analytic, at the voxel centres): min " << filter->GetMinimumJacobianDeterminant() << ", max "
-      << filter->GetMaximumJacobianDeterminant() << ", folded voxels " << filter->GetFoldedVoxels() << "\n"
-      << CertificateSummaryLine(*filter) << WrittenFieldSummary(settings.DigitalDiffeomorphism, *filter)
-      << "time: solve " << std::setprecision(3) << filter->GetSolveSeconds() << " s, resample "
-      << filter->GetResampleSeconds() << " s, total " << SecondsSince(start) << " s\n";
+template <unsigned int VDimension>
+void
+PrintWarpSummary(std::ostream & out,
+                 const WarpSettings & settings,
+                 const LandmarkImageWarpResult<VDimension> & result,
+                 const ImageInformation & movingInformation,
+                 const std::vector<std::string> & snapshots,
+                 double seconds)
+{
+  const auto & filter = *result.Filter;
+  out << "foldfree warp: " << result.Constraints.Residuals.size() << " landmark pairs, " << result.Quality.Elements
+      << " voxels, kernel " << result.Solve.Kernel
+      << (movingInformation.Colour ? " (colour image warped as its luminance)" : "") << "\n"
+      << (filter.GetConverged() ? "converged" : "NOT converged") << " after " << filter.GetIterations().size()
+      << " iterations (" << filter.GetStopReason() << "); max landmark residual " << std::setprecision(3)
+      << result.LargestResidual() << " mm (tolerance " << result.Solve.Tolerance << " mm)\n"
+      << "det J (analytic, at the voxel centres): min " << filter.GetMinimumJacobianDeterminant() << ", max "
+      << filter.GetMaximumJacobianDeterminant() << ", folded voxels " << filter.GetFoldedVoxels() << "\n"
+      << CertificateSummaryLine(filter) << WrittenFieldSummary(settings.DigitalDiffeomorphism, filter) << "time: solve "
+      << std::setprecision(3) << filter.GetSolveSeconds() << " s, resample " << filter.GetResampleSeconds()
+      << " s, total " << seconds << " s\n";
   std::vector<std::pair<std::string, std::string>> written{
     { "warped image", settings.Output },
     { "displacement field", settings.DisplacementField },
@@ -408,34 +309,127 @@ RunWarp(const WarpSettings & settings,
     written.emplace_back("picture", snapshot);
   }
   PrintWrittenFiles(out, written);
-  const auto foldedInField = filter->GetCentralDifferenceFoldedVoxels() + filter->GetDigitallyFoldedVoxels();
-  if (foldedInField > 0)
+}
+
+/** The pictures of --snapshots (3-D, Visualization module); none without it. */
+template <unsigned int VDimension>
+std::vector<std::string>
+WriteSnapshotsOf(const WarpSettings & settings,
+                 const LandmarkImageWarpResult<VDimension> & result,
+                 const LandmarkPairs & landmarks,
+                 StagedOutputs & staged)
+{
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if constexpr (VDimension == 3)
   {
-    err << "foldfree warp: the written displacement field folds: " << filter->GetCentralDifferenceFoldedVoxels()
-        << " voxels with central-difference det J <= 0 and " << filter->GetDigitallyFoldedVoxels()
+    if (!settings.Snapshots.empty())
+    {
+      WarpSnapshotOptions snapshotOptions;
+      snapshotOptions.Threshold = settings.SnapshotThreshold;
+      return WriteWarpSnapshots(settings.Snapshots,
+                                ScalarVolumeFromImage(result.Filter->GetOutput()),
+                                ScalarVolumeFromImage(result.Filter->GetJacobianDeterminantImage()),
+                                landmarks.Fixed,
+                                snapshotOptions,
+                                staged);
+    }
+  }
+#endif
+  (void)settings, (void)result, (void)landmarks, (void)staged;
+  return {};
+}
+
+/** Non-zero, with the reason on `err`, when the written field folds or a landmark was not reached. */
+template <unsigned int VDimension>
+int
+WarpExitCode(const LandmarkImageWarpResult<VDimension> & result, std::ostream & err)
+{
+  const auto & filter = *result.Filter;
+  if (result.WrittenFieldFolds())
+  {
+    err << "foldfree warp: the written displacement field folds: " << filter.GetCentralDifferenceFoldedVoxels()
+        << " voxels with central-difference det J <= 0 and " << filter.GetDigitallyFoldedVoxels()
         << " failing the strict finite-difference test; see the report\n";
     return ExitFailure;
   }
-  if (!filter->GetConverged())
+  if (!filter.GetConverged())
   {
-    err << "foldfree warp: the landmarks were not all reached (largest residual " << largestResidual
+    err << "foldfree warp: the landmarks were not all reached (largest residual " << result.LargestResidual()
         << " mm); the outputs are written and fold-free, but see the report\n";
     return ExitFailure;
   }
   return ExitSuccess;
 }
-} // namespace
 
+template <unsigned int VDimension>
 int
-RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+RunWarp(const WarpSettings & settings,
+        const LandmarkPairs & pairs,
+        const FoldoverFreeDeformationOptions & options,
+        const ImageInformation & movingInformation,
+        std::ostream & out,
+        std::ostream & err)
 {
-  WarpSettings settings;
-  CLI::App app{ "Warp a moving image onto landmarks with a map that never folds: det J > 0 at every output voxel, and\n"
-                "every fixed landmark maps onto its moving landmark within the tolerance (thesis Ch. 4).\n"
-                "ITK's convention: the map T takes output (fixed) points to moving points, output(x) = moving(T(x)).\n"
-                "Coordinates are ITK physical space (LPS, mm); Slicer .fcsv/.mrk.json files are converted from RAS\n"
-                "unless they say LPS.",
-                "foldfree warp" };
+  using ImageType = itk::Image<float, VDimension>;
+  const auto start = Clock::now();
+  StagedOutputs staged;
+  const typename ImageType::Pointer moving = ReadImage<ImageType>(settings.Moving, "--moving");
+  typename ImageType::Pointer reference;
+  if (!settings.Reference.empty())
+  {
+    reference = ReadImage<ImageType>(settings.Reference, "--reference");
+  }
+  const WarpLandmarks<VDimension> landmarks = CheckedWarpLandmarks<VDimension>(settings, pairs);
+  const double readSeconds = SecondsSince(start);
+
+  LandmarkImageWarpSettings warpSettings;
+  warpSettings.Options = options;
+  warpSettings.Options.Tolerance = settings.Tolerance.value_or(0.0); // 0: 1e-3 of the smallest output spacing
+  warpSettings.Interpolation = settings.Interpolation;
+  warpSettings.DefaultValue = settings.DefaultValue;
+  warpSettings.DigitalDiffeomorphism = settings.DigitalDiffeomorphism;
+  warpSettings.InverseField =
+    !settings.InverseDisplacementField.empty() || !settings.InverseDisplacementTransform.empty();
+  warpSettings.Labels = pairs.Labels;
+  const LandmarkImageWarpResult<VDimension> result =
+    SolveWarp<VDimension>(settings, landmarks, warpSettings, moving.GetPointer(), reference.GetPointer(), err);
+
+  nlohmann::json report = WarpReportEnvelope(settings, landmarks.FixedSource, landmarks.MovingSource);
+  report.update(result.ToJSON());
+  report["dimension"] = VDimension;
+  report["voxels"] = result.Quality.Elements;
+  report["landmark_pairs"] = landmarks.Fixed.size();
+  const nlohmann::json metadata = { { "kernel", result.Solve.Kernel },
+                                    { "fixed_landmarks", landmarks.FixedSource },
+                                    { "moving_landmarks", landmarks.MovingSource },
+                                    { "landmark_pairs", landmarks.Fixed.size() },
+                                    { "moving_image", settings.Moving },
+                                    { "residual_mm", result.LargestResidual() },
+                                    { "certifiedDomain", CertifiedDomainJSON(result) } };
+  const auto writeStart = Clock::now();
+  WriteWarpOutputs<VDimension>(settings, result, movingInformation, metadata, staged);
+  report["seconds"]["read"] = readSeconds;
+  report["seconds"]["write"] = SecondsSince(writeStart);
+  const auto snapshotStart = Clock::now();
+  const std::vector<std::string> snapshots = WriteSnapshotsOf<VDimension>(settings, result, pairs, staged);
+  if (!settings.Snapshots.empty())
+  {
+    report["seconds"]["snapshots"] = SecondsSince(snapshotStart);
+    report["outputs"]["snapshots"] = snapshots;
+  }
+  report["seconds"]["total"] = SecondsSince(start);
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+  PrintWarpSummary<VDimension>(out, settings, result, movingInformation, snapshots, SecondsSince(start));
+  return WarpExitCode(result, err);
+}
+/** The options of `foldfree warp`, bound to `settings`. */
+void
+AddWarpOptions(CLI::App & app, WarpSettings & settings)
+{
   app
     .add_option("-m,--moving",
                 settings.Moving,
@@ -573,7 +567,165 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   app.add_option("--threads", settings.Threads, "Number of threads (default: all cores)")->check(CLI::Range(1u, 1024u));
   app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
   app.add_flag("-q,--quiet", settings.Quiet, "No progress bar or per-iteration lines");
+}
 
+/** Every output path and format the options name, checked before any work. */
+void
+CheckWarpOutputs(const WarpSettings & settings)
+{
+  const auto checkOutput = [&settings](const std::string & path, const std::string & option)
+  {
+    if (!path.empty())
+    {
+      CheckOutputPath(path, settings.Force, option);
+    }
+  };
+  checkOutput(settings.Output, "--output");
+  checkOutput(settings.DisplacementField, "--displacement-field");
+  checkOutput(settings.InverseDisplacementField, "--inverse-displacement-field");
+  checkOutput(settings.Jacobian, "--jacobian");
+  CheckImageOutputFormat(settings.Output, "--output");
+  CheckImageOutputFormat(settings.DisplacementField, "--displacement-field");
+  CheckImageOutputFormat(settings.InverseDisplacementField, "--inverse-displacement-field");
+  CheckImageOutputFormat(settings.Jacobian, "--jacobian");
+  checkOutput(settings.Transform, "--transform");
+  if (!settings.Transform.empty())
+  {
+    TransformOutputKind(settings.Transform, "--transform");
+  }
+  checkOutput(settings.DisplacementTransform, "--displacement-transform");
+  checkOutput(settings.InverseDisplacementTransform, "--inverse-displacement-transform");
+  CheckDisplacementTransformOutput(settings.DisplacementTransform, "--displacement-transform");
+  CheckDisplacementTransformOutput(settings.InverseDisplacementTransform, "--inverse-displacement-transform");
+  checkOutput(settings.Report, "--report");
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if (!settings.Snapshots.empty())
+  {
+    CheckSnapshotFolder(settings.Snapshots, settings.Force);
+  }
+#endif
+  CheckDistinctPaths(
+    { settings.Moving, settings.Reference, settings.Landmarks, settings.FixedLandmarks, settings.MovingLandmarks },
+    { settings.Output,
+      settings.DisplacementField,
+      settings.InverseDisplacementField,
+      settings.Jacobian,
+      settings.Transform,
+      settings.DisplacementTransform,
+      settings.InverseDisplacementTransform,
+      settings.Report });
+
+  const bool sparse = LowerCaseExtension(settings.Moving) == ".vdb";
+  if (!settings.Grid.empty() && !sparse)
+  {
+    throw InputError("--grid '" + settings.Grid + "': --moving '" + settings.Moving + "' is not a .vdb file");
+  }
+#ifndef FOLDFREE_HAS_SPARSE
+  for (const std::string & path : { settings.Moving, settings.Output, settings.Jacobian })
+  {
+    if (LowerCaseExtension(path) == ".vdb")
+    {
+      throw InputError("'" + path + "': this foldfree was built without the Sparse module (OpenVDB)");
+    }
+  }
+#endif
+  if (!sparse && LowerCaseExtension(settings.DisplacementField) == ".vdb")
+  {
+    throw InputError("--displacement-field '" + settings.DisplacementField +
+                     "': the field of an image warp is written as a vector image (.nii.gz, .nrrd, .mha)");
+  }
+}
+
+FoldoverFreeDeformationOptions
+DeformationOptionsOf(const WarpSettings & settings)
+{
+  FoldoverFreeDeformationOptions options;
+  options.Kernel = ParseKernelOption(settings.Kernel, "--kernel");
+  options.SafetyFactor = settings.SafetyFactor;
+  options.MaximumIterations = settings.MaximumIterations;
+  options.RerouteCrossingPaths = !settings.NoReroute;
+  options.Tolerance = 0.0; // the filter's default: 1e-3 of the smallest output spacing
+  options.Certificate.MaximumDistortion = settings.MaximumDistortion;
+  return options;
+}
+
+/** The dense (ITK image) warp: reads the headers and the landmarks, then warps in 2-D or 3-D. */
+int
+RunDenseWarp(const WarpSettings & settings,
+             FoldoverFreeDeformationOptions options,
+             std::ostream & out,
+             std::ostream & err)
+{
+  // The dense warp certifies the whole output box (the .vdb path still checks its candidate voxels).
+  options.Certificate.Enabled = !settings.NoCertificate;
+  const ImageInformation moving = ReadImageInformation(settings.Moving, "--moving");
+  if (moving.Dimension != 3)
+  {
+    for (const std::string & path : { settings.Output, settings.Jacobian })
+    {
+      if (LowerCaseExtension(path) == ".vdb")
+      {
+        throw InputError("'" + path + "': OpenVDB grids are 3-D, but --moving '" + settings.Moving + "' is " +
+                         std::to_string(moving.Dimension) + "-D");
+      }
+    }
+  }
+  if (!settings.Snapshots.empty() && moving.Dimension != 3)
+  {
+    throw InputError("--snapshots: pictures are drawn of 3-D warps; '" + settings.Moving + "' is " +
+                     std::to_string(moving.Dimension) + "-D");
+  }
+  const ImageInformation reference =
+    settings.Reference.empty() ? moving : ReadImageInformation(settings.Reference, "--reference");
+  if (reference.Dimension != moving.Dimension)
+  {
+    throw InputError("--reference '" + settings.Reference + "' is " + std::to_string(reference.Dimension) +
+                     "-D but --moving '" + settings.Moving + "' is " + std::to_string(moving.Dimension) + "-D");
+  }
+  const LandmarkPairs landmarks =
+    settings.Landmarks.empty()
+      ? ReadLandmarkPairs(
+          settings.FixedLandmarks, settings.MovingLandmarks, &reference.Geometry, &moving.Geometry, PairingOf(settings))
+      : ReadLandmarkPairs(settings.Landmarks);
+  CheckLandmarkFitCost(std::size_t(landmarks.Fixed.rows()), moving.Dimension, out, "warp");
+  if (moving.Dimension == 2)
+  {
+    return RunWarp<2>(settings, landmarks, options, moving, out, err);
+  }
+  return RunWarp<3>(settings, landmarks, options, moving, out, err);
+}
+} // namespace
+
+nlohmann::json
+WarpReportEnvelope(const WarpSettings & settings, const std::string & fixedSource, const std::string & movingSource)
+{
+  nlohmann::json report = ReportEnvelope("warp", VersionString());
+  report["inputs"] = { { "moving", settings.Moving },
+                       { "reference", settings.Reference.empty() ? settings.Moving : settings.Reference },
+                       { "fixed_landmarks", fixedSource },
+                       { "moving_landmarks", movingSource } };
+  report["outputs"] = { { "image", settings.Output },
+                        { "displacement_field", PathOrNull(settings.DisplacementField) },
+                        { "inverse_displacement_field", PathOrNull(settings.InverseDisplacementField) },
+                        { "jacobian", PathOrNull(settings.Jacobian) },
+                        { "transform", PathOrNull(settings.Transform) },
+                        { "displacement_transform", PathOrNull(settings.DisplacementTransform) },
+                        { "inverse_displacement_transform", PathOrNull(settings.InverseDisplacementTransform) } };
+  report["interpolation"] = settings.Interpolation;
+  return report;
+}
+
+int
+RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  WarpSettings settings;
+  CLI::App app{ "Warp a moving image onto landmarks with a map that never folds: det J > 0 at every output voxel, and\n"
+                "every fixed landmark maps onto its moving landmark within the tolerance (thesis Ch. 4).\n"
+                "ITK's convention: the map T takes output (fixed) points to moving points, output(x) = moving(T(x)).\n"
+                "Coordinates are ITK physical space (LPS, mm); Slicer .fcsv/.mrk.json files are converted from RAS\n"
+                "unless they say LPS.",
+                "foldfree warp" };
+  AddWarpOptions(app, settings);
   if (const auto done = ParseCommandLine(app, args, out, err))
   {
     return *done;
@@ -589,85 +741,16 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     err,
     [&]() -> int
     {
-      const auto checkOutput = [&settings](const std::string & path, const std::string & option)
-      {
-        if (!path.empty())
-        {
-          CheckOutputPath(path, settings.Force, option);
-        }
-      };
-      checkOutput(settings.Output, "--output");
-      checkOutput(settings.DisplacementField, "--displacement-field");
-      checkOutput(settings.InverseDisplacementField, "--inverse-displacement-field");
-      checkOutput(settings.Jacobian, "--jacobian");
-      CheckImageOutputFormat(settings.Output, "--output");
-      CheckImageOutputFormat(settings.DisplacementField, "--displacement-field");
-      CheckImageOutputFormat(settings.InverseDisplacementField, "--inverse-displacement-field");
-      CheckImageOutputFormat(settings.Jacobian, "--jacobian");
-      checkOutput(settings.Transform, "--transform");
-      if (!settings.Transform.empty())
-      {
-        TransformOutputKind(settings.Transform, "--transform");
-      }
-      checkOutput(settings.DisplacementTransform, "--displacement-transform");
-      checkOutput(settings.InverseDisplacementTransform, "--inverse-displacement-transform");
-      CheckDisplacementTransformOutput(settings.DisplacementTransform, "--displacement-transform");
-      CheckDisplacementTransformOutput(settings.InverseDisplacementTransform, "--inverse-displacement-transform");
-      checkOutput(settings.Report, "--report");
-#ifdef FOLDFREE_HAS_VISUALIZATION
-      if (!settings.Snapshots.empty())
-      {
-        CheckSnapshotFolder(settings.Snapshots, settings.Force);
-      }
-#endif
-      CheckDistinctPaths(
-        { settings.Moving, settings.Reference, settings.Landmarks, settings.FixedLandmarks, settings.MovingLandmarks },
-        { settings.Output,
-          settings.DisplacementField,
-          settings.InverseDisplacementField,
-          settings.Jacobian,
-          settings.Transform,
-          settings.DisplacementTransform,
-          settings.InverseDisplacementTransform,
-          settings.Report });
-
-      const bool sparse = LowerCaseExtension(settings.Moving) == ".vdb";
-      if (!settings.Grid.empty() && !sparse)
-      {
-        throw InputError("--grid '" + settings.Grid + "': --moving '" + settings.Moving + "' is not a .vdb file");
-      }
-#ifndef FOLDFREE_HAS_SPARSE
-      for (const std::string & path : { settings.Moving, settings.Output, settings.Jacobian })
-      {
-        if (LowerCaseExtension(path) == ".vdb")
-        {
-          throw InputError("'" + path + "': this foldfree was built without the Sparse module (OpenVDB)");
-        }
-      }
-#endif
-      if (!sparse && LowerCaseExtension(settings.DisplacementField) == ".vdb")
-      {
-        throw InputError("--displacement-field '" + settings.DisplacementField +
-                         "': the field of an image warp is written as a vector image (.nii.gz, .nrrd, .mha)");
-      }
-
-      FoldoverFreeDeformationOptions options;
-      options.Kernel = ParseKernelOption(settings.Kernel, "--kernel");
-      options.SafetyFactor = settings.SafetyFactor;
-      options.MaximumIterations = settings.MaximumIterations;
-      options.RerouteCrossingPaths = !settings.NoReroute;
-      options.Tolerance = 0.0; // the filter's default: 1e-3 of the smallest output spacing
-      options.Certificate.MaximumDistortion = settings.MaximumDistortion;
-
+      CheckWarpOutputs(settings);
+      const FoldoverFreeDeformationOptions options = DeformationOptionsOf(settings);
       std::unique_ptr<tbb::global_control> threads;
       if (settings.Threads > 0)
       {
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, settings.Threads);
         itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(settings.Threads);
       }
-
 #ifdef FOLDFREE_HAS_SPARSE
-      if (sparse)
+      if (LowerCaseExtension(settings.Moving) == ".vdb")
       {
         CheckSparseWarpSettings(settings);
         const LandmarkPairs landmarks =
@@ -678,44 +761,7 @@ RunWarpCommand(const std::vector<std::string> & args, std::ostream & out, std::o
         return RunSparseWarp(settings, landmarks, options, out, err);
       }
 #endif
-      // The dense warp certifies the whole output box (the .vdb path above still checks its candidate voxels).
-      options.Certificate.Enabled = !settings.NoCertificate;
-      const ImageInformation moving = ReadImageInformation(settings.Moving, "--moving");
-      if (moving.Dimension != 3)
-      {
-        for (const std::string & path : { settings.Output, settings.Jacobian })
-        {
-          if (LowerCaseExtension(path) == ".vdb")
-          {
-            throw InputError("'" + path + "': OpenVDB grids are 3-D, but --moving '" + settings.Moving + "' is " +
-                             std::to_string(moving.Dimension) + "-D");
-          }
-        }
-      }
-      if (!settings.Snapshots.empty() && moving.Dimension != 3)
-      {
-        throw InputError("--snapshots: pictures are drawn of 3-D warps; '" + settings.Moving + "' is " +
-                         std::to_string(moving.Dimension) + "-D");
-      }
-      const ImageInformation reference =
-        settings.Reference.empty() ? moving : ReadImageInformation(settings.Reference, "--reference");
-      if (reference.Dimension != moving.Dimension)
-      {
-        throw InputError("--reference '" + settings.Reference + "' is " + std::to_string(reference.Dimension) +
-                         "-D but --moving '" + settings.Moving + "' is " + std::to_string(moving.Dimension) + "-D");
-      }
-      const LandmarkPairs landmarks = settings.Landmarks.empty() ? ReadLandmarkPairs(settings.FixedLandmarks,
-                                                                                     settings.MovingLandmarks,
-                                                                                     &reference.Geometry,
-                                                                                     &moving.Geometry,
-                                                                                     PairingOf(settings))
-                                                                 : ReadLandmarkPairs(settings.Landmarks);
-      CheckLandmarkFitCost(std::size_t(landmarks.Fixed.rows()), moving.Dimension, out, "warp");
-      if (moving.Dimension == 2)
-      {
-        return RunWarp<2>(settings, landmarks, options, moving, out, err);
-      }
-      return RunWarp<3>(settings, landmarks, options, moving, out, err);
+      return RunDenseWarp(settings, options, out, err);
     });
 }
 

@@ -8,6 +8,7 @@
 
 #include "ffCommandRun.h"
 #include "ffTestingHelpers.h"
+#include "ffReportSchemaTesting.h"
 
 #include "itkAffineTransform.h"
 #include "itkBSplineTransform.h"
@@ -224,13 +225,17 @@ TEST_F(JacobianCommand, AffineFieldHasDetAEverywhereAndNoFolds)
     ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
     EXPECT_NE(run.Out.find("12 x 12 x 12 = 1728 voxels"), std::string::npos) << run.Out;
     EXPECT_NE(run.Out.find("folded voxels (det J <= 0): 0 "), std::string::npos) << run.Out;
+    FOLDFREE_EXPECT_REPORT_VALID(report);
     const nlohmann::json json = ReadJson(report);
+    EXPECT_EQ(json.at("command").get<std::string>(), "jacobian");
+    EXPECT_EQ(json.at("inputs").at("field").get<std::string>(), Path(name));
+    EXPECT_EQ(json.at("quality").at("folded").get<int>(), 0);
     EXPECT_EQ(json.at("dimension").get<int>(), 3);
     EXPECT_EQ(json.at("voxels").get<int>(), 1728);
     EXPECT_EQ(json.at("voxels_in_statistics").get<int>(), 1728);
     // Finite differences of an affine map are exact: det J = det A at every voxel, by every stencil.
-    EXPECT_NEAR(json.at("min_det_j").get<double>(), detA, tolerance);
-    EXPECT_NEAR(json.at("max_det_j").get<double>(), detA, tolerance);
+    EXPECT_NEAR(json.at("quality").at("min_det_j").get<double>(), detA, tolerance);
+    EXPECT_NEAR(json.at("quality").at("max_det_j").get<double>(), detA, tolerance);
     EXPECT_NEAR(json.at("min_digital_diffeomorphism_det").get<double>(), detA, tolerance);
     EXPECT_EQ(json.at("folded_voxels_central_difference").get<int>(), 0);
     EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 0);
@@ -296,14 +301,16 @@ TEST_F(JacobianCommand, CountsTheFoldedSlabBothWays)
     { "--field", Path("slab.nii.gz"), "--report", report, "--digital-image", digital, "-j", jacobian, "--quiet" });
   // Folds are a measurement, not an error.
   ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
+  FOLDFREE_EXPECT_REPORT_VALID(report);
   const nlohmann::json json = ReadJson(report);
   constexpr int slab = 6 * 5;
+  EXPECT_EQ(json.at("quality").at("folded").get<int>(), 1 * slab);
   EXPECT_EQ(json.at("voxels").get<int>(), 12 * slab);
   EXPECT_EQ(json.at("folded_voxels_central_difference").get<int>(), 1 * slab);
   EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 3 * slab);
   EXPECT_NEAR(json.at("folded_fraction_digital_diffeomorphism").get<double>(), 3.0 / 12.0, 1e-12);
-  EXPECT_NEAR(json.at("min_det_j").get<double>(), -0.5, 1e-5);
-  EXPECT_NEAR(json.at("max_det_j").get<double>(), 2.0, 1e-5);
+  EXPECT_NEAR(json.at("quality").at("min_det_j").get<double>(), -0.5, 1e-5);
+  EXPECT_NEAR(json.at("quality").at("max_det_j").get<double>(), 2.0, 1e-5);
   EXPECT_NEAR(json.at("min_digital_diffeomorphism_det").get<double>(), -0.5, 1e-5);
   EXPECT_GT(json.at("non_diffeomorphic_volume").get<double>(), 0.0);
   EXPECT_GT(json.at("sd_log_j").get<double>(), 1.0); // log(1e-9) at the folded slab
@@ -358,8 +365,9 @@ TEST_F(JacobianCommand, MaskRestrictsTheStatistics)
   EXPECT_EQ(json.at("voxels_in_statistics").get<int>(), 4 * 6 * 5);
   EXPECT_EQ(json.at("folded_voxels_central_difference").get<int>(), 0);
   EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 0);
-  EXPECT_NEAR(json.at("min_det_j").get<double>(), 1.0, 1e-5);
-  EXPECT_EQ(json.at("mask").get<std::string>(), Path("mask.nii.gz"));
+  EXPECT_NEAR(json.at("quality").at("min_det_j").get<double>(), 1.0, 1e-5);
+  EXPECT_EQ(json.at("inputs").at("mask").get<std::string>(), Path("mask.nii.gz"));
+  EXPECT_EQ(json.at("quality").at("elements").get<int>(), 4 * 6 * 5);
 
   // A mask on another grid is refused, naming it.
   auto other = itk::Image<unsigned char, 3>::New();
@@ -387,8 +395,8 @@ TEST_F(JacobianCommand, TwoDimensionalFieldInNifti)
   const nlohmann::json json = ReadJson(report);
   EXPECT_EQ(json.at("dimension").get<int>(), 2);
   EXPECT_EQ(json.at("voxels").get<int>(), 81);
-  EXPECT_NEAR(json.at("min_det_j").get<double>(), a.determinant(), 1e-5);
-  EXPECT_NEAR(json.at("max_det_j").get<double>(), a.determinant(), 1e-5);
+  EXPECT_NEAR(json.at("quality").at("min_det_j").get<double>(), a.determinant(), 1e-5);
+  EXPECT_NEAR(json.at("quality").at("max_det_j").get<double>(), a.determinant(), 1e-5);
   EXPECT_EQ(json.at("folded_voxels_digital_diffeomorphism").get<int>(), 0);
   EXPECT_EQ(json.at("non_diffeomorphic_volume_units").get<std::string>(), "mm^2");
 }
@@ -425,7 +433,7 @@ TEST_F(JacobianCommand, ReadsTheFiveDimensionalNiftiVectorLayoutOfITKAndANTs)
   const std::string report = Path("ants.json");
   const CommandRun run = RunJacobian({ "--field", Path("ants.nii"), "--report", report, "--quiet" });
   ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Out << run.Err;
-  EXPECT_NEAR(ReadJson(report).at("min_det_j").get<double>(), a.determinant(), 1e-5);
+  EXPECT_NEAR(ReadJson(report).at("quality").at("min_det_j").get<double>(), a.determinant(), 1e-5);
 
   // The same file with intent "displacement vector" (1006, RAS vectors), which ITK 5.2 misreads: refused.
   std::string bytes = foldfree::testing::ReadText(Path("ants.nii"));
@@ -682,8 +690,10 @@ TEST_F(JacobianCommand, AffineTransformFileOnAReferenceGridIsAnalytic)
     EXPECT_NE(run.Out.find("ITK transform file (AffineTransform_double_3_3) sampled on the grid of"), std::string::npos)
       << run.Out;
     EXPECT_NE(run.Out.find("det J (analytic"), std::string::npos) << run.Out;
+    FOLDFREE_EXPECT_REPORT_VALID(report);
     const nlohmann::json json = ReadJson(report);
     EXPECT_EQ(json.at("input_kind").get<std::string>(), "ITK transform file");
+    EXPECT_EQ(json.at("inputs").at("reference").get<std::string>(), reference);
     EXPECT_EQ(json.at("jacobian_image").get<std::string>(), "analytic");
     EXPECT_EQ(json.at("voxels").get<int>(), 343);
     // det J = det A everywhere, analytically and by central differences of the sampled field.
@@ -691,8 +701,8 @@ TEST_F(JacobianCommand, AffineTransformFileOnAReferenceGridIsAnalytic)
     EXPECT_NEAR(json.at("analytic_det_j").at("max").get<double>(), a.determinant(), 1e-12);
     EXPECT_EQ(json.at("analytic_det_j").at("folded_voxels").get<int>(), 0);
     EXPECT_NEAR(json.at("analytic_det_j").at("sd_log_j").get<double>(), 0.0, 1e-7);
-    EXPECT_NEAR(json.at("min_det_j").get<double>(), a.determinant(), 1e-9);
-    EXPECT_NEAR(json.at("max_det_j").get<double>(), a.determinant(), 1e-9);
+    EXPECT_NEAR(json.at("quality").at("min_det_j").get<double>(), a.determinant(), 1e-9);
+    EXPECT_NEAR(json.at("quality").at("max_det_j").get<double>(), a.determinant(), 1e-9);
     // On the reference's grid.
     EXPECT_NEAR(json.at("direction")[0][0].get<double>(), -1.0, 1e-12);
     const auto image = ReadImage<itk::Image<float, 3>>(detJ);
@@ -775,8 +785,8 @@ TEST_F(JacobianCommand, BSplineFileTakesTheFieldRoute)
   const nlohmann::json json = ReadJson(report);
   EXPECT_EQ(json.at("jacobian_image").get<std::string>(), "central differences");
   EXPECT_TRUE(json.at("analytic_det_j").is_null());
-  EXPECT_NEAR(json.at("min_det_j").get<double>(), 1.0, 1e-12);
-  EXPECT_NEAR(json.at("max_det_j").get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(json.at("quality").at("min_det_j").get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(json.at("quality").at("max_det_j").get<double>(), 1.0, 1e-12);
 }
 
 TEST_F(JacobianCommand, FieldWithAReferenceIsResampledOntoIt)
@@ -796,8 +806,8 @@ TEST_F(JacobianCommand, FieldWithAReferenceIsResampledOntoIt)
   const nlohmann::json json = ReadJson(report);
   EXPECT_EQ(json.at("voxels").get<int>(), 125);
   EXPECT_EQ(json.at("input_kind").get<std::string>(), "displacement field");
-  EXPECT_NEAR(json.at("min_det_j").get<double>(), a.determinant(), 1e-9);
-  EXPECT_NEAR(json.at("max_det_j").get<double>(), a.determinant(), 1e-9);
+  EXPECT_NEAR(json.at("quality").at("min_det_j").get<double>(), a.determinant(), 1e-9);
+  EXPECT_NEAR(json.at("quality").at("max_det_j").get<double>(), a.determinant(), 1e-9);
 }
 
 TEST_F(JacobianCommand, TransformWithoutAReferenceIsAUsageErrorNamingTheOption)

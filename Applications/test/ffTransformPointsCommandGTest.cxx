@@ -7,6 +7,7 @@
 
 #include "ffCommandRun.h"
 #include "ffTestingHelpers.h"
+#include "ffReportSchemaTesting.h"
 
 #include "itkAffineTransform.h"
 #include "itkCompositeTransform.h"
@@ -339,9 +340,22 @@ TEST_F(TransformPointsCommand, InverseReturnsTheOriginalPoints)
             "point\n4\n-5 -5 -5\n1.25 -2.5 3.75\n7.5 0.5 -6.25\n0.1 0.2 0.3\n"); // TestPoints() as elastix writes them
   CommandRun run = RunTransformPoints({ "-t", m_Transform, "-p", in, "-o", forward });
   ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
-  run = RunTransformPoints({ "-t", m_Transform, "-p", forward, "-o", back, "--inverse" });
+  const std::string report = (m_Directory / "inverse.json").string();
+  run = RunTransformPoints({ "-t", m_Transform, "-p", forward, "-o", back, "--inverse", "--report", report });
   ASSERT_EQ(run.Code, foldfree::ExitSuccess) << run.Err;
   EXPECT_NE(run.Out.find("through the inverse (moving -> fixed)"), std::string::npos) << run.Out;
+  // The report: the envelope, the direction, the points and what they went through.
+  FOLDFREE_EXPECT_REPORT_VALID(report);
+  std::ifstream reportFile(report);
+  const nlohmann::json json = nlohmann::json::parse(reportFile);
+  EXPECT_EQ(json.at("command").get<std::string>(), "transform-points");
+  EXPECT_EQ(json.at("inputs").at("transform").get<std::string>(), m_Transform);
+  EXPECT_EQ(json.at("outputs").at("points").get<std::string>(), back);
+  EXPECT_EQ(json.at("direction").get<std::string>(), "inverse");
+  EXPECT_EQ(json.at("points").get<int>(), 4);
+  EXPECT_EQ(json.at("transform_kind").get<std::string>(), "FoldFree JSON map");
+  EXPECT_DOUBLE_EQ(json.at("inverse_tolerance").get<double>(), 1e-10);
+  EXPECT_GT(json.at("max_displacement").get<double>(), 1e-3);
 
   const foldfree::LandmarkSet moved = foldfree::ReadLandmarkSet(forward);
   const foldfree::LandmarkSet returned = foldfree::ReadLandmarkSet(back);

@@ -7,6 +7,7 @@
 #include "ffCommandRun.h"
 #include "ffTestImages.h"
 #include "ffTestingHelpers.h"
+#include "ffReportSchemaTesting.h"
 
 #include "itkDisplacementFieldTransform.h"
 #include "itkFoldoverFreeRBFTransform.h"
@@ -126,22 +127,38 @@ TEST(WarpCommand, WritesEveryOutputWithITKConventions)
 
   std::ifstream reportFile(path("report.json"));
   const nlohmann::json report = nlohmann::json::parse(reportFile);
-  EXPECT_TRUE(report.at("converged").get<bool>());
-  EXPECT_EQ(report.at("folded_voxels").get<int>(), 0);
-  EXPECT_GT(report.at("min_det_j").get<double>(), 0.0);
+  FOLDFREE_EXPECT_REPORT_VALID(path("report.json"));
+  EXPECT_EQ(report.at("command").get<std::string>(), "warp");
+  EXPECT_EQ(report.at("inputs").at("moving").get<std::string>(), moving);
+  EXPECT_EQ(report.at("outputs").at("displacement_field").get<std::string>(), path("field.nii.gz"));
+  EXPECT_TRUE(report.at("outputs").at("displacement_transform").is_null());
+  EXPECT_GT(report.at("seconds").at("total").get<double>(), 0.0);
+  const nlohmann::json & solve = report.at("solve");
+  EXPECT_TRUE(solve.at("converged").get<bool>());
+  EXPECT_EQ(solve.at("unit").get<std::string>(), "mm");
+  EXPECT_EQ(solve.at("kernel").get<std::string>(), "gaussian:20");
+  // The quality is the written field's, by central differences at every voxel.
+  EXPECT_EQ(report.at("quality").at("element").get<std::string>(), "voxel");
+  EXPECT_EQ(report.at("quality").at("elements").get<int>(), 32 * 32 * 32);
+  EXPECT_EQ(report.at("quality").at("folded").get<int>(), 0);
+  EXPECT_GT(report.at("quality").at("min_det_j").get<double>(), 0.0);
+  EXPECT_GT(report.at("analytic_det_j").at("min").get<double>(), 0.0);
+  EXPECT_EQ(report.at("analytic_det_j").at("folded_voxels").get<int>(), 0);
   EXPECT_EQ(report.at("landmark_pairs").get<int>(), 6);
   EXPECT_EQ(report.at("voxels").get<int>(), 32 * 32 * 32);
-  EXPECT_LT(report.at("max_landmark_residual_mm").get<double>(), report.at("tolerance_mm").get<double>());
-  EXPECT_DOUBLE_EQ(report.at("tolerance_mm").get<double>(), 1.5e-3);
-  ASSERT_FALSE(report.at("iterations").empty());
-  EXPECT_GT(report.at("iterations")[0].at("delta").get<double>(), 0.0);
-  EXPECT_EQ(report.at("landmark_residuals").size(), 6u);
-  EXPECT_EQ(report.at("landmark_residuals")[0].at("label").get<std::string>(), "L0");
+  const nlohmann::json & constraints = report.at("constraints");
+  EXPECT_LT(constraints.at("max_residual").get<double>(), solve.at("tolerance").get<double>());
+  EXPECT_DOUBLE_EQ(solve.at("tolerance").get<double>(), 1.5e-3);
+  ASSERT_FALSE(solve.at("iterations").empty());
+  EXPECT_EQ(solve.at("iteration_count").get<std::size_t>(), solve.at("iterations").size());
+  EXPECT_GT(solve.at("iterations")[0].at("delta").get<double>(), 0.0);
+  EXPECT_EQ(constraints.at("count").get<int>(), 6);
+  EXPECT_EQ(constraints.at("residuals").size(), 6u);
+  EXPECT_EQ(constraints.at("labels")[0].get<std::string>(), "L0");
   EXPECT_EQ(report.at("inverse_failures").get<int>(), 0);
   EXPECT_EQ(report.at("digital_diffeomorphism").at("mode").get<std::string>(), "repair");
   // The counts are the written field's, measured; this swap with the Gaussian passes both tests.
-  EXPECT_EQ(report.at("written_field").at("central_difference_folded_voxels").get<int>(), 0);
-  EXPECT_EQ(report.at("written_field").at("strict_test_failures").get<int>(), 0);
+  EXPECT_EQ(report.at("digital_diffeomorphism").at("folded_voxels").get<int>(), 0);
   EXPECT_TRUE(report.at("certificate").at("enabled").get<bool>());
   EXPECT_GT(report.at("certificate").at("cells").get<int>(), 0);
   EXPECT_GT(report.at("certificate").at("singularValueLower").get<double>(), 0.0);
@@ -261,11 +278,12 @@ TEST(WarpCommand, ExitsNonZeroWhenTheWrittenFieldFailsTheStrictTest)
   EXPECT_EQ(run.Code, foldfree::ExitFailure) << run.Out << run.Err;
   EXPECT_NE(run.Err.find("failing the strict finite-difference test"), std::string::npos) << run.Err;
   const nlohmann::json report = nlohmann::json::parse(foldfree::testing::ReadText(path("report.json")));
-  const int failures = report.at("written_field").at("strict_test_failures").get<int>();
+  FOLDFREE_EXPECT_REPORT_VALID(path("report.json"));
+  const int failures = report.at("digital_diffeomorphism").at("folded_voxels").get<int>();
   EXPECT_GT(failures, 0);
   EXPECT_NE(run.Err.find(std::to_string(failures) + " failing"), std::string::npos) << run.Err;
   EXPECT_TRUE(report.at("digital_diffeomorphism").at("repaired").get<bool>());
-  EXPECT_EQ(report.at("written_field").at("central_difference_folded_voxels").get<int>(), 0);
+  EXPECT_EQ(report.at("quality").at("folded").get<int>(), 0);
 }
 
 // DESIGN.md "Behaviour on bad input": a clear message naming the file or field, a non-zero exit, no output file.
@@ -425,10 +443,11 @@ TEST(WarpCommand, TwoDimensionalSliceWithBSplineInterpolation)
   const nlohmann::json report = nlohmann::json::parse(reportFile);
   EXPECT_EQ(report.at("dimension").get<int>(), 2);
   EXPECT_EQ(report.at("voxels").get<int>(), 181 * 217);
-  EXPECT_TRUE(report.at("converged").get<bool>());
-  EXPECT_EQ(report.at("folded_voxels").get<int>(), 0);
-  EXPECT_GT(report.at("min_det_j").get<double>(), 0.0);
-  EXPECT_LT(report.at("max_landmark_residual_mm").get<double>(), 1e-3);
+  FOLDFREE_EXPECT_REPORT_VALID(path("report.json"));
+  EXPECT_TRUE(report.at("solve").at("converged").get<bool>());
+  EXPECT_EQ(report.at("quality").at("folded").get<int>(), 0);
+  EXPECT_GT(report.at("quality").at("min_det_j").get<double>(), 0.0);
+  EXPECT_LT(report.at("constraints").at("max_residual").get<double>(), 1e-3);
 
   using SliceType = itk::Image<unsigned char, 2>;
   auto reader = itk::ImageFileReader<SliceType>::New();

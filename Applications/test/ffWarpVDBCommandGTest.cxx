@@ -6,6 +6,7 @@
 #include "ffCommandRun.h"
 #include "ffTestImages.h"
 #include "ffTestingHelpers.h"
+#include "ffReportSchemaTesting.h"
 #include "ffVDBFile.h"
 
 #include "itkImageFileReader.h"
@@ -179,12 +180,14 @@ TEST_F(WarpVDB, SparseWarpOfTheGridEqualsTheDenseWarpOfTheImage)
   }
   EXPECT_GT(compared, 3000u);
   EXPECT_LT(largest, 1e-5);
+  FOLDFREE_EXPECT_REPORT_VALID(Path("report.json"));
   const nlohmann::json report = nlohmann::json::parse(foldfree::testing::ReadText(Path("report.json")));
-  EXPECT_EQ(report["folded_voxels"], 0);
+  EXPECT_EQ(report["quality"]["folded"], 0);
+  EXPECT_EQ(report["quality"]["elements"], report["sparse"]["candidate_voxels"]);
   EXPECT_EQ(report["sparse"]["uncovered_voxels"], 0);
   EXPECT_EQ(report["sparse"]["grid"], "warped");
-  EXPECT_TRUE(report["converged"].get<bool>());
-  EXPECT_LT(report["max_landmark_residual_mm"].get<double>(), 1.2e-3);
+  EXPECT_TRUE(report["solve"]["converged"].get<bool>());
+  EXPECT_LT(report["constraints"]["max_residual"].get<double>(), 1.2e-3);
   EXPECT_LT(report["sparse"]["candidate_voxels"].get<std::size_t>(), std::size_t(40 * 40 * 40));
   // Active voxels whose stencil reaches a voxel the dense image holds at exactly 0 (the ball's rim) are the only extra
   // ones: never more than the dense non-zero count plus its rim.

@@ -1,8 +1,11 @@
 # FoldFreeRegistration: see module.cmake. The ITK classes are templates in include/ (.h + .hxx); the library holds
-# the parts that are not templates on ITK types: the map as an ITK transform's FixedParameters. (The landmark files
+# the parts that are not templates on ITK types: the map as an ITK transform's FixedParameters, checked image file
+# IO (ffImageFileIO.cxx), and reading ITK transforms, fields, transformix and ANTs point files (ffTransformInput.cxx). (The landmark files
 # and the JSON transform file are Core's: an Eigen-only user reads them without ITK.)
 add_library(FoldFreeRegistration
-  src/ffCompositeMapParameters.cxx)
+  src/ffCompositeMapParameters.cxx
+  src/ffImageFileIO.cxx
+  src/ffTransformInput.cxx)
 add_library(FoldFree::Registration ALIAS FoldFreeRegistration)
 target_include_directories(FoldFreeRegistration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeRegistration

@@ -2,7 +2,7 @@
 #include "ffITKTransformInput.h"
 #include "ffCompositeMapJSON.h"
 #include "ffFileExtension.h"
-#include "ffImageIO.h"
+#include "ffImageFileIO.h"
 #include "ffImageVoxelCentres.h"
 #include "ffInputError.h"
 #include "ffInputFileCheck.h"

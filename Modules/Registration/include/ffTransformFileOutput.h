@@ -4,7 +4,7 @@
 // itk::DisplacementFieldTransform .h5, the form 3D Slicer and ANTs load.
 #include "ffCompositeMap.h"
 #include "ffFileExtension.h"
-#include "ffImageIO.h"
+#include "ffImageFileIO.h"
 #include "ffInputError.h"
 
 #include "itkDisplacementFieldTransform.h"
