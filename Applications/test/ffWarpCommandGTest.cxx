@@ -136,7 +136,7 @@ TEST(WarpCommand, WritesEveryOutputWithITKConventions)
   const nlohmann::json & solve = report.at("solve");
   EXPECT_TRUE(solve.at("converged").get<bool>());
   EXPECT_EQ(solve.at("unit").get<std::string>(), "mm");
-  EXPECT_EQ(solve.at("kernel").get<std::string>(), "gaussian:20");
+  EXPECT_EQ(solve.at("kernel").get<std::string>(), "gaussian (sigma 20)");
   // The quality is the written field's, by central differences at every voxel.
   EXPECT_EQ(report.at("quality").at("element").get<std::string>(), "voxel");
   EXPECT_EQ(report.at("quality").at("elements").get<int>(), 32 * 32 * 32);
