@@ -40,13 +40,4 @@ RunSparseWarp(const WarpSettings & settings,
               std::ostream & out,
               std::ostream & err);
 
-/** Writes a dense warp's 3-D float output as a .vdb grid named `gridName`: voxels that differ from `background` are
- * active, the grid's transform is the image's geometry. `path` is the staged file, `finalPath` names it in errors. */
-void
-WriteImageAsVDB(const itk::Image<float, 3> * image,
-                const std::string & path,
-                const std::string & finalPath,
-                const std::string & gridName,
-                float background);
-
 } // namespace foldfree

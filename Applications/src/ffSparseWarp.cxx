@@ -1,4 +1,4 @@
-// foldfree warp on OpenVDB grids: the sparse path (Modules/Sparse), and .vdb outputs of the dense path.
+// foldfree warp on OpenVDB grids: the sparse path (Modules/Sparse).
 #include "ffSparseWarp.h"
 
 #include "ffCommand.h"
@@ -8,6 +8,7 @@
 #include "ffInputError.h"
 #include "ffIterationReport.h"
 #include "ffSparseGridWarp.h"
+#include "ffVDBGridAsImage.h"
 #include "ffTransformFileOutput.h"
 #include "ffReportJSON.h"
 #include "ffVersion.h"
@@ -33,28 +34,6 @@ ParseSparseInterpolation(const std::string & name)
   }
   // OpenVDB has no cubic B-spline sampler: its quadratic one is the closest.
   return name == "bspline" ? SparseInterpolation::Quadratic : SparseInterpolation::Linear;
-}
-
-// A dense ITK image of a sparse result, over its active bounding box, in the grid's value type.
-void
-WriteGridAsImage(const openvdb::GridBase & grid, const std::string & stagedPath, const std::string & finalPath)
-{
-  if (const auto * floats = dynamic_cast<const openvdb::FloatGrid *>(&grid))
-  {
-    WriteImage(itk::VDBGridToImage<itk::Image<float, 3>>(*floats, finalPath).GetPointer(), stagedPath, finalPath);
-  }
-  else if (const auto * doubles = dynamic_cast<const openvdb::DoubleGrid *>(&grid))
-  {
-    WriteImage(itk::VDBGridToImage<itk::Image<double, 3>>(*doubles, finalPath).GetPointer(), stagedPath, finalPath);
-  }
-  else if (const auto * labels = dynamic_cast<const openvdb::Int32Grid *>(&grid))
-  {
-    WriteImage(itk::VDBGridToImage<itk::Image<int, 3>>(*labels, finalPath).GetPointer(), stagedPath, finalPath);
-  }
-  else
-  {
-    throw InputError(finalPath + ": a " + grid.type() + " grid cannot be written as an image");
-  }
 }
 
 PointMatrix<3>
@@ -321,23 +300,6 @@ RunSparseWarp(const WarpSettings & settings,
   staged.Commit();
   PrintSparseSummary(out, settings, options, result, constraints, largestResidual, *grid, SecondsSince(start));
   return SparseExitCode(result, largestResidual, err);
-}
-
-void
-WriteImageAsVDB(const itk::Image<float, 3> * image,
-                const std::string & path,
-                const std::string & finalPath,
-                const std::string & gridName,
-                float background)
-{
-  auto grid = itk::ImageToVDBGrid<openvdb::FloatGrid>(image, background);
-  grid->setName(gridName);
-  if (grid->activeVoxelCount() == 0)
-  {
-    throw InputError(finalPath + ": every voxel equals the background " + std::to_string(background) +
-                     "; a .vdb of it would be empty");
-  }
-  WriteVDBGrids(path, { grid });
 }
 
 } // namespace foldfree

@@ -16,6 +16,7 @@
 #include "ffVersion.h"
 #ifdef FOLDFREE_HAS_SPARSE
 #  include "ffSparseWarp.h"
+#  include "ffVDBImageFiles.h"
 #endif
 #ifdef FOLDFREE_HAS_VISUALIZATION
 #  include "ffScalarVolumeFromImage.h"

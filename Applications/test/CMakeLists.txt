@@ -4,6 +4,7 @@ foldfree_add_gtest_driver(Applications
 if(FOLDFREE_MODULE_Registration)
   # The image subcommands in-process: outputs, reports, and every bad-input case of DESIGN.md.
   foldfree_add_gtest_driver(Applications NAME Warp
+    SLOW "Colin27|StrictTest"
     SOURCES ffWarpCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
   foldfree_add_gtest_driver(Applications NAME PointsAndJacobian
@@ -69,7 +70,7 @@ if(FOLDFREE_MODULE_Registration)
   # It writes pictures through xvfb-run (see the script): one xvfb-run at a time.
   set_tests_properties(foldfree.MainJobColin27 PROPERTIES
     PASS_REGULAR_EXPRESSION "converged after [0-9]+ iterations.*folded voxels 0.*outputs in"
-    LABELS "Applications;e2e" RESOURCE_LOCK xvfb)
+    LABELS "Applications;e2e;slow" RESOURCE_LOCK xvfb)
 endif()
 
 # Hostile input from outside the process (Testing/Probe): every case must exit 1 or 2, name the culprit and leave the
@@ -81,5 +82,5 @@ if(FOLDFREE_MODULE_Registration AND FOLDFREE_MODULE_TetMesh AND FOLDFREE_MODULE_
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/Testing/Probe/hostile_input_probe.py $<TARGET_FILE:foldfree>
             ${PROJECT_BINARY_DIR}/Testing/Temporary/HostileInputProbe)
   set_tests_properties(foldfree.HostileInputProbe PROPERTIES
-    PASS_REGULAR_EXPRESSION "[0-9]+ cases tried, [0-9]+ behaved, 0 did not" LABELS "Applications;e2e")
+    PASS_REGULAR_EXPRESSION "[0-9]+ cases tried, [0-9]+ behaved, 0 did not" LABELS "Applications;e2e;slow")
 endif()
