@@ -177,11 +177,7 @@ WarpImageWithLandmarks(const itk::Image<float, VDimension> * moving,
   result.Solve.Converged = filter->GetConverged();
   result.Solve.StopReason = filter->GetStopReason();
   result.Solve.Iterations = filter->GetIterations();
-  // The filter keeps the step records only: the most pairs rerouted in one step.
-  for (const IterationRecord & record : result.Solve.Iterations)
-  {
-    result.Solve.ReroutedPairs = std::max(result.Solve.ReroutedPairs, record.ReroutedPairs);
-  }
+  result.Solve.ReroutedPairs = transform->GetReroutedPairs();
   for (std::size_t k = 0; k < fixed.size(); ++k)
   {
     result.Constraints.Residuals.push_back(transform->TransformPoint(fixed[k]).EuclideanDistanceTo(target[k]));

@@ -216,6 +216,8 @@ public:
   itkGetConstMacro(Residual, double);
   /** Why the last solve stopped (converged, iteration limit, stall), as the solver says it. */
   itkGetConstReferenceMacro(StopReason, std::string);
+  /** Distinct landmark pairs the solve rerouted through waypoints at some step (Sec. 3.4.4). */
+  itkGetConstMacro(ReroutedPairs, unsigned int);
 
   /** When on, the transform is the inverse map (moving to fixed); GetInverseTransform() returns such a copy. */
   itkGetConstMacro(Inverse, bool);
@@ -326,6 +328,7 @@ private:
   bool m_Converged{ false };
   double m_Residual{ 0.0 };
   std::string m_StopReason;
+  unsigned int m_ReroutedPairs{ 0 };
   bool m_Inverse{ false };
   double m_InverseTolerance{ 1e-10 };
 };

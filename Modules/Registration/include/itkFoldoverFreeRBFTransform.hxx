@@ -248,6 +248,7 @@ FoldoverFreeRBFTransform<TParametersValueType, NDimensions>::ComputeTransform()
     m_Converged = result.Converged;
     m_Residual = result.Residual;
     m_StopReason = result.StopReason;
+    m_ReroutedPairs = result.ReroutedPairs;
   }
   catch (const foldfree::InputError & error)
   {
@@ -379,6 +380,7 @@ FoldoverFreeRBFTransform<TParametersValueType, NDimensions>::CopyInFixedParamete
   m_Converged = true;
   m_Residual = 0.0;
   m_StopReason = "read from FixedParameters";
+  m_ReroutedPairs = 0;
   UpdateFixedParameters();
   this->Modified();
 }
@@ -400,6 +402,7 @@ FoldoverFreeRBFTransform<TParametersValueType, NDimensions>::GetInverse(Self * i
   inverse->m_Converged = m_Converged;
   inverse->m_Residual = m_Residual;
   inverse->m_StopReason = m_StopReason;
+  inverse->m_ReroutedPairs = m_ReroutedPairs;
   inverse->m_Inverse = !m_Inverse;
   inverse->m_InverseTolerance = m_InverseTolerance;
   inverse->UpdateFixedParameters();
@@ -430,6 +433,7 @@ FoldoverFreeRBFTransform<TParametersValueType, NDimensions>::InternalClone() con
   clone->m_Converged = m_Converged;
   clone->m_Residual = m_Residual;
   clone->m_StopReason = m_StopReason;
+  clone->m_ReroutedPairs = m_ReroutedPairs;
   clone->m_Inverse = m_Inverse;
   clone->m_InverseTolerance = m_InverseTolerance;
   clone->UpdateFixedParameters();

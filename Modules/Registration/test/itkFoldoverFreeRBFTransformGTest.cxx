@@ -100,6 +100,11 @@ TEST(FoldoverFreeRBFTransform, MapsSourceLandmarksOntoTargets)
     const auto transform = ComputedTransform(swap);
     ASSERT_TRUE(transform->GetConverged());
     EXPECT_GT(transform->GetIterations().size(), 1u);
+    // The swapped pair crosses itself: both of its landmarks are rerouted, and the count survives a clone.
+    if (swap)
+    {
+      EXPECT_GE(transform->GetReroutedPairs(), 1u);
+    }
     for (std::size_t k = 0; k < fixed.size(); ++k)
     {
       EXPECT_LT(transform->TransformPoint(fixed[k]).EuclideanDistanceTo(moving[k]), 1e-3) << "landmark " << k;
