@@ -100,7 +100,7 @@ TEST(FoldoverFreeRBFTransform, MapsSourceLandmarksOntoTargets)
     const auto transform = ComputedTransform(swap);
     ASSERT_TRUE(transform->GetConverged());
     EXPECT_GT(transform->GetIterations().size(), 1u);
-    // The swapped pair crosses itself: both of its landmarks are rerouted, and the count survives a clone.
+    // The swapped landmarks cross each other: they are rerouted, and the count survives a clone.
     if (swap)
     {
       EXPECT_GE(transform->GetReroutedPairs(), 1u);
