@@ -30,3 +30,8 @@ if(FOLDFREE_CLANG_FORMAT)
 else()
   message(STATUS "clang-format not found: the Style.ClangFormat test is not registered")
 endif()
+
+# The command line stays thin (issue 19): no Run* function over 80 lines, Applications smaller than Core.
+add_test(NAME Style.ThinCommandLine
+  COMMAND ${FOLDFREE_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check-thin-commands.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Style.ThinCommandLine PROPERTIES LABELS Style)
