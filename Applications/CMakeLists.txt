@@ -31,9 +31,9 @@ if(FOLDFREE_MODULE_Sparse AND FOLDFREE_MODULE_Registration)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Sparse)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_SPARSE)
 endif()
-# texmap needs Parameterization, Visualization (mesh files) and ITK (its PNG).
+# texmap needs Parameterization and Visualization (mesh files, its PNG).
 if(FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
-  target_sources(FoldFreeApplications PRIVATE src/ffTexMapCommand.cxx src/ffMeshOverlayPNG.cxx)
+  target_sources(FoldFreeApplications PRIVATE src/ffTexMapCommand.cxx)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Parameterization)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_PARAMETERIZATION)
 endif()
@@ -43,11 +43,8 @@ if(FOLDFREE_MODULE_ShapeDeformation AND FOLDFREE_MODULE_Visualization AND FOLDFR
     src/ffPlanarImageWarp.cxx)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::ShapeDeformation)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_SHAPEDEFORMATION)
-  if(NOT FOLDFREE_MODULE_Parameterization)
-    target_sources(FoldFreeApplications PRIVATE src/ffMeshOverlayPNG.cxx)
-  endif()
 endif()
-# tetwarp needs TetMesh (TetGen, VTK, and ITK for the mesh filter).
+# tetwarp needs TetMesh (TetGen, VTK) and ITK for the label image.
 if(FOLDFREE_MODULE_TetMesh)
   target_sources(FoldFreeApplications PRIVATE src/ffTetWarpCommand.cxx)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::TetMeshITK)
@@ -55,7 +52,7 @@ if(FOLDFREE_MODULE_TetMesh)
 endif()
 # partition, smooth and skinslide need MeshProcessing and Visualization (mesh files).
 if(FOLDFREE_MODULE_MeshProcessing AND FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
-  target_sources(FoldFreeApplications PRIVATE src/ffFaceValuePictures.cxx src/ffMeshCommandSupport.cxx src/ffPartitionCommand.cxx src/ffSmoothCommand.cxx
+  target_sources(FoldFreeApplications PRIVATE src/ffMeshCommandSupport.cxx src/ffPartitionCommand.cxx src/ffSmoothCommand.cxx
     src/ffSkinSlideCommand.cxx)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::MeshProcessing)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_MESHPROCESSING)

@@ -1,11 +1,9 @@
 #pragma once
 
-#include "ffMeshSmoothing.h"
-#include "ffSurfaceIO.h"
+#include "ffMeshPairProcessing.h"
 #include "ffSurfaceRendering.h"
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <ostream>
 #include <string>
@@ -14,33 +12,19 @@
 namespace foldfree
 {
 
-// What `foldfree partition`, `smooth` and `skinslide` share: the mesh pair M0 / Md, the checks of their outputs before
-// any work, the --png picture options, and the triangle-quality record of their reports.
+// What the command lines of `foldfree partition`, `smooth` and `skinslide` share: the options of the mesh pair M0 / Md
+// (read by MeshProcessing's ReadMeshPair), the checks of their outputs before any work, the --png picture options.
 
-/** The mesh pair M0 / Md of `foldfree partition` and `foldfree skinslide`: Md read from a file with the same
- * connectivity, or made from M0 by the foldover-free Core map of a landmark pair CSV. */
-struct MeshPairSettings
+/** The mesh pair options of `foldfree partition` and `foldfree skinslide`: --before, --after or --landmarks, and
+ * --write-after. */
+struct MeshPairSettings : MeshPairFiles
 {
-  std::string Before;
-  std::string After;
-  std::string Landmarks;
   std::string WriteAfter;
 };
 
 /** Adds --before, --after, -l/--landmarks and --write-after to `app`. */
 void
 AddMeshPairOptions(CLI::App & app, MeshPairSettings & settings);
-
-/** What ReadMeshPair read or made. */
-struct MeshPair
-{
-  TriangleSurface Before;
-  /** Md: the vertices of --after, or M0's vertices moved by the Core map; M0's triangles. */
-  TriangleSurface After;
-  std::size_t BoundaryLoops{ 0 };
-  /** With --landmarks: landmarks, iterations, residual, minimum det J, rerouted pairs (null otherwise). */
-  nlohmann::json Deformation;
-};
 
 /** The files the pair is read from (for CheckDistinctPaths). */
 std::vector<std::string>
@@ -72,16 +56,8 @@ CheckMeshCommandOutputs(const MeshPairSettings & pair,
 void
 PrintMeshPairDeformation(std::ostream & out, const MeshPair & pair);
 
-/** The report record of a TriangleQuality. */
+/** The report's "inputs" of the pair: before, after and landmarks (null when not given). */
 nlohmann::json
-TriangleQualityJSON(const TriangleQuality & quality);
-
-/** Reads M0, and Md from --after (same vertex count and the same triangles in the same order) or from --landmarks
- * (the Core's DeformFoldoverFree of M0's vertices, which must converge). Throws InputError naming the file and the
- * option: exactly one of --after and --landmarks must be given; different connectivity; a landmark file the Core
- * cannot reach without folding; and what ReadSurface and BoundaryLoops refuse (non-manifold edges, inconsistent
- * orientation). */
-MeshPair
-ReadMeshPair(const MeshPairSettings & settings);
+MeshPairInputsJSON(const MeshPairSettings & settings);
 
 } // namespace foldfree

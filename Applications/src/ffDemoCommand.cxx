@@ -4,9 +4,10 @@
 #include "ffCommandLine.h"
 #include "ffFoldoverFreeDeformation.h"
 #include "ffInputError.h"
+#include "ffLandmarkGridDemo.h"
 #include "ffLandmarkPairTable.h"
-#include "ffOneShotDeformation.h"
-#include "ffRegularGrid.h"
+#include "ffReportJSON.h"
+#include "ffVersion.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -40,43 +41,38 @@ struct DemoSettings
   bool Quiet{ false };
 };
 
-// Regular grid over the landmarks' bounding box (fixed and moving) grown by `margin`, `perAxis` points per axis.
-template <unsigned int VDimension>
-PointMatrix<VDimension>
-GridAroundLandmarks(const LandmarkPairTable & table, double margin, int perAxis, double & spacing)
+double
+LargestResidual(const ConstraintReport & constraints)
 {
-  Eigen::MatrixXd all(table.Fixed.rows() * 2, VDimension);
-  all << table.Fixed, table.Moving;
-  const Eigen::RowVectorXd lower = all.colwise().minCoeff().array() - margin;
-  const Eigen::RowVectorXd upper = all.colwise().maxCoeff().array() + margin;
-  spacing = ((upper - lower) / (perAxis - 1)).maxCoeff();
-  return RegularGrid<VDimension>(lower.transpose(), upper.transpose(), perAxis);
+  double largest = 0.0;
+  for (double residual : constraints.Residuals)
+  {
+    largest = std::max(largest, residual);
+  }
+  return largest;
 }
 
-template <unsigned int VDimension>
 int
 RunDemo(const DemoSettings & settings,
         const LandmarkPairTable & table,
-        FoldoverFreeDeformationOptions options,
+        const FoldoverFreeDeformationOptions & options,
         std::ostream & out)
 {
-  const auto start = std::chrono::steady_clock::now();
-  double spacing = 1.0;
-  const PointMatrix<VDimension> grid =
-    GridAroundLandmarks<VDimension>(table, settings.Margin, settings.GridSize, spacing);
-  const PointMatrix<VDimension> source = table.FixedPoints<VDimension>();
-  const PointMatrix<VDimension> target = table.MovingPoints<VDimension>();
-  // DESIGN.md: the default tolerance is 1e-3 of the sample spacing.
-  options.Tolerance = settings.Tolerance.value_or(1e-3 * spacing);
-
-  out << "foldfree demo: " << source.rows() << " landmark pairs from "
-      << std::filesystem::path(settings.Landmarks).filename().string() << ", " << settings.GridSize << "^" << VDimension
-      << " = " << grid.rows() << " grid samples (spacing " << std::setprecision(4) << spacing << "), kernel "
-      << options.Kernel.Describe() << "\n";
+  LandmarkGridDemoSettings demo;
+  demo.GridSize = settings.GridSize;
+  demo.Margin = settings.Margin;
+  demo.Deformation = options;
+  demo.Tolerance = settings.Tolerance;
+  demo.CompareOneShot = !settings.NoOneShot;
+  const LandmarkGridGeometry grid = LandmarkGridAround(table, demo);
+  out << "foldfree demo: " << table.Fixed.rows() << " landmark pairs from "
+      << std::filesystem::path(settings.Landmarks).filename().string() << ", " << settings.GridSize << "^"
+      << table.Dimension << " = " << grid.Samples << " grid samples (spacing " << std::setprecision(4) << grid.Spacing
+      << "), kernel " << options.Kernel.Describe() << "\n";
   if (!settings.Quiet)
   {
     out << " iter      step     bound    residual  min det(step)  rerouted pairs   seconds\n";
-    options.Observer = [&out](const IterationRecord & record)
+    demo.Deformation.Observer = [&out](const IterationRecord & record)
     {
       out << std::setw(5) << record.Iteration << std::fixed << std::setprecision(4) << std::setw(10)
           << record.StepLength << std::setw(10) << std::min(record.StepLengthBound, 999.0) << std::scientific
@@ -86,79 +82,38 @@ RunDemo(const DemoSettings & settings,
           << std::defaultfloat;
     };
   }
-  const DeformationResult<VDimension> result = DeformFoldoverFree<VDimension>(grid, source, target, options);
-  // Residual measured by evaluating the composite map at the landmarks, not from the solver's bookkeeping.
-  const double mappedResidual = (result.Map.TransformPoints(source) - target).rowwise().norm().maxCoeff();
-  // The solver refuses a step with det <= 0, so anything not finite here would be a fold.
-  const Eigen::Index folded = (!result.LogJacobianDeterminant.array().isFinite()).count();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  out << std::setprecision(4) << (result.Converged ? "converged" : "NOT converged") << " after "
-      << result.Iterations.size() << " iterations (" << result.StopReason << "): landmark residual "
-      << std::setprecision(3) << mappedResidual << " (tolerance " << options.Tolerance << "), min det J "
-      << result.MinimumJacobianDeterminant() << " over " << grid.rows() << " samples, " << folded << " folded; "
-      << result.ReroutedPairs << " crossing pair(s) rerouted; " << std::setprecision(3) << seconds << " s\n";
-
-  nlohmann::json report;
-  report["command"] = "demo";
-  report["landmarks"] = settings.Landmarks;
-  report["dimension"] = VDimension;
-  report["landmark_pairs"] = source.rows();
-  report["samples"] = grid.rows();
-  report["grid_spacing"] = spacing;
-  report["kernel"] = { { "type", std::string(KernelTypeName(options.Kernel.Type)) },
-                       { "parameter", options.Kernel.Parameter } };
-  report["safety_factor"] = options.SafetyFactor;
-  report["tolerance"] = options.Tolerance;
-  report["converged"] = result.Converged;
-  report["stop_reason"] = result.StopReason;
-  report["residual"] = mappedResidual;
-  report["min_det_j"] = result.MinimumJacobianDeterminant();
-  report["folded_samples"] = folded;
-  report["rerouted_pairs"] = result.ReroutedPairs;
-  report["seconds"] = seconds;
-  nlohmann::json iterations = nlohmann::json::array();
-  for (const IterationRecord & record : result.Iterations)
+  const LandmarkGridDemoResult result = DeformLandmarkGrid(table, demo);
+  out << std::setprecision(4) << (result.Solve.Converged ? "converged" : "NOT converged") << " after "
+      << result.Solve.Iterations.size() << " iterations (" << result.Solve.StopReason << "): landmark residual "
+      << std::setprecision(3) << LargestResidual(result.Constraints) << " (tolerance " << result.Solve.Tolerance
+      << "), min det J " << result.Quality.MinimumDeterminant << " over " << result.Grid.Samples << " samples, "
+      << result.Quality.Folded << " folded; " << result.Solve.ReroutedPairs << " crossing pair(s) rerouted; "
+      << std::setprecision(3) << result.Seconds << " s\n";
+  if (result.OneShot)
   {
-    iterations.push_back({ { "iteration", record.Iteration },
-                           { "step_length", record.StepLength },
-                           { "step_length_bound", record.StepLengthBound },
-                           { "residual", record.Residual },
-                           { "min_step_det", record.MinimumStepDeterminant },
-                           { "rerouted_pairs", record.ReroutedPairs },
-                           { "seconds", record.Seconds } });
-  }
-  report["iterations"] = iterations;
-
-  if (!settings.NoOneShot)
-  {
-    const Eigen::VectorXd oneShot = OneShotJacobianDeterminants<VDimension>(source, target, options.Kernel, grid);
-    const Eigen::Index oneShotFolded = (oneShot.array() <= 0.0).count();
     out << "one-shot " << KernelTypeName(options.Kernel.Type)
-        << " RBF (single solve) on the same grid: " << oneShotFolded << " folded samples (" << std::setprecision(3)
-        << 100.0 * static_cast<double>(oneShotFolded) / static_cast<double>(grid.rows()) << " %), min det J "
-        << oneShot.minCoeff() << "\n";
-    report["one_shot"] = { { "folded_samples", oneShotFolded }, { "min_det_j", oneShot.minCoeff() } };
+        << " RBF (single solve) on the same grid: " << result.OneShot->Folded << " folded samples ("
+        << std::setprecision(3)
+        << 100.0 * static_cast<double>(result.OneShot->Folded) / static_cast<double>(result.Grid.Samples)
+        << " %), min det J " << result.OneShot->MinimumDeterminant << "\n";
   }
-
   if (!settings.Report.empty())
   {
+    nlohmann::json report = ReportEnvelope("demo", VersionString());
+    report["inputs"] = { { "landmarks", settings.Landmarks } };
+    report["outputs"] = { { "report", settings.Report } };
+    report.update(result.ToJSON());
+    report["seconds"] = { { "total", result.Seconds } };
     AtomicOutputFile file(settings.Report);
     file.Stream() << report.dump(2) << "\n";
     file.Commit();
     out << "report: " << settings.Report << "\n";
   }
-  return result.Converged ? ExitSuccess : ExitFailure;
+  return result.Solve.Converged ? ExitSuccess : ExitFailure;
 }
-} // namespace
-
-int
-RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+void
+AddDemoOptions(CLI::App & app, DemoSettings & settings)
 {
-  DemoSettings settings;
-  CLI::App app{ "Deform a regular grid around a landmark set with the foldover-free iteration (thesis Ch. 4) and\n"
-                "report iterations, step lengths, landmark residual and min det J, against a one-shot RBF.",
-                "foldfree demo" };
   app
     .add_option("-l,--landmarks",
                 settings.Landmarks,
@@ -202,7 +157,58 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   app.add_option("-r,--report", settings.Report, "Write a JSON report (iterations, residual, det J) to this file");
   app.add_flag("-f,--force", settings.Force, "Overwrite an existing report file");
   app.add_flag("-q,--quiet", settings.Quiet, "Do not print one line per iteration");
+}
 
+/** The deformation options of the command line; nothing after a line on `err` for a kernel parameter that is missing
+ * or does not apply. */
+std::optional<FoldoverFreeDeformationOptions>
+DemoDeformationOptions(const DemoSettings & settings, std::ostream & err)
+{
+  FoldoverFreeDeformationOptions options;
+  options.Kernel.Type = ParseKernelType(settings.Kernel);
+  if (options.Kernel.Type == KernelType::Gaussian)
+  {
+    if (!settings.Sigma)
+    {
+      err << "foldfree demo: --kernel gaussian needs --sigma\n";
+      return std::nullopt;
+    }
+    options.Kernel.Parameter = *settings.Sigma;
+  }
+  if (options.Kernel.Type == KernelType::Wendland)
+  {
+    if (!settings.Support)
+    {
+      err << "foldfree demo: --kernel wendland needs --support\n";
+      return std::nullopt;
+    }
+    options.Kernel.Parameter = *settings.Support;
+  }
+  if (settings.Sigma && options.Kernel.Type != KernelType::Gaussian)
+  {
+    err << "foldfree demo: --sigma applies only to --kernel gaussian\n";
+    return std::nullopt;
+  }
+  if (settings.Support && options.Kernel.Type != KernelType::Wendland)
+  {
+    err << "foldfree demo: --support applies only to --kernel wendland\n";
+    return std::nullopt;
+  }
+  options.SafetyFactor = settings.SafetyFactor;
+  options.MaximumIterations = settings.MaximumIterations;
+  options.RerouteCrossingPaths = !settings.NoReroute;
+  return options;
+}
+} // namespace
+
+int
+RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  DemoSettings settings;
+  CLI::App app{ "Deform a regular grid around a landmark set with the foldover-free iteration (thesis Ch. 4) and\n"
+                "report iterations, step lengths, landmark residual and min det J, against a one-shot RBF.",
+                "foldfree demo" };
+  AddDemoOptions(app, settings);
   if (const auto done = ParseCommandLine(app, args, out, err))
   {
     return *done;
@@ -211,39 +217,11 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
   const OutputLockScope locks;
   try
   {
-    FoldoverFreeDeformationOptions options;
-    options.Kernel.Type = ParseKernelType(settings.Kernel);
-    if (options.Kernel.Type == KernelType::Gaussian)
+    const std::optional<FoldoverFreeDeformationOptions> options = DemoDeformationOptions(settings, err);
+    if (!options)
     {
-      if (!settings.Sigma)
-      {
-        err << "foldfree demo: --kernel gaussian needs --sigma\n";
-        return ExitUsage;
-      }
-      options.Kernel.Parameter = *settings.Sigma;
-    }
-    if (options.Kernel.Type == KernelType::Wendland)
-    {
-      if (!settings.Support)
-      {
-        err << "foldfree demo: --kernel wendland needs --support\n";
-        return ExitUsage;
-      }
-      options.Kernel.Parameter = *settings.Support;
-    }
-    if (settings.Sigma && options.Kernel.Type != KernelType::Gaussian)
-    {
-      err << "foldfree demo: --sigma applies only to --kernel gaussian\n";
       return ExitUsage;
     }
-    if (settings.Support && options.Kernel.Type != KernelType::Wendland)
-    {
-      err << "foldfree demo: --support applies only to --kernel wendland\n";
-      return ExitUsage;
-    }
-    options.SafetyFactor = settings.SafetyFactor;
-    options.MaximumIterations = settings.MaximumIterations;
-    options.RerouteCrossingPaths = !settings.NoReroute;
     if (!settings.Report.empty())
     {
       CheckOutputPath(settings.Report, settings.Force, "--report");
@@ -251,11 +229,7 @@ RunDemoCommand(const std::vector<std::string> & args, std::ostream & out, std::o
     }
     const LandmarkPairTable table = ReadLandmarkPairTable(settings.Landmarks);
     CheckLandmarkFitCost(std::size_t(table.Fixed.rows()), table.Dimension, out, "demo");
-    if (table.Dimension == 2)
-    {
-      return RunDemo<2>(settings, table, options, out);
-    }
-    return RunDemo<3>(settings, table, options, out);
+    return RunDemo(settings, table, *options, out);
   }
   catch (const InputError & error)
   {

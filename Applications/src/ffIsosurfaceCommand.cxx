@@ -6,7 +6,9 @@
 #include "ffImageIO.h"
 #include "ffFileExtension.h"
 #include "ffInputError.h"
+#include "ffIsosurfaceAnalysis.h"
 #include "ffLandmarkFileIO.h"
+#include "ffReportJSON.h"
 #include "ffScalarVolumeFromImage.h"
 #include "ffSurfaceChecks.h"
 #include "ffSurfaceIO.h"
@@ -18,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -30,7 +33,7 @@ namespace foldfree
 {
 namespace
 {
-struct IsosurfaceSettings
+struct IsosurfaceCommandSettings
 {
   std::string Image;
   std::optional<double> Label;
@@ -83,179 +86,70 @@ ParseRange(const std::string & text)
   return { minimum, maximum };
 }
 
-nlohmann::json
-CheckJSON(const SurfaceCheckReport & check)
+/** A 3-D float volume of --image or --color-by (named `option` in errors). */
+ScalarVolume
+ReadVolume(const std::string & path, const std::string & option)
 {
-  return { { "vertices", check.Vertices },
-           { "triangles", check.Triangles },
-           { "edges", check.Edges },
-           { "components", check.Components },
-           { "euler_characteristic", check.EulerCharacteristic },
-           { "boundary_edges", check.BoundaryEdges },
-           { "non_manifold_edges", check.NonManifoldEdges },
-           { "degenerate_triangles", check.DegenerateTriangles },
-           { "closed", check.Closed },
-           { "consistently_oriented", check.ConsistentlyOriented },
-           { "self_intersecting_pairs", check.SelfIntersectingPairs } };
-}
-
-int
-RunIsosurface(const IsosurfaceSettings & settings, std::ostream & out)
-{
-  const auto start = Clock::now();
-  StagedOutputs staged;
-  const ImageInformation information = ReadImageInformation(settings.Image, "--image");
+  const ImageInformation information = ReadImageInformation(path, option);
   if (information.Dimension != 3)
   {
-    throw InputError("--image '" + settings.Image + "' is " + std::to_string(information.Dimension) +
-                     "-D; isosurfaces are extracted from 3-D volumes");
+    throw InputError(option == "--image" ? "--image '" + path + "' is " + std::to_string(information.Dimension) +
+                                             "-D; isosurfaces are extracted from 3-D volumes"
+                                         : option + " '" + path + "' is not a 3-D scalar image");
   }
-  const FloatImageType::Pointer image = ReadImage<FloatImageType>(settings.Image, "--image");
-  const ScalarVolume volume = ScalarVolumeFromImage(image.GetPointer());
-  const auto extractStart = Clock::now();
-  TriangleSurface surface;
-  std::ostringstream what;
-  try
-  {
-    if (settings.Label)
-    {
-      what << "label " << *settings.Label;
-      surface = ExtractLabelSurface(volume, *settings.Label);
-    }
-    else
-    {
-      what << "threshold " << *settings.Threshold;
-      surface = ExtractIsosurface(volume, *settings.Threshold);
-    }
-    if (settings.SmoothIterations > 0)
-    {
-      surface = SmoothSurface(surface, static_cast<int>(settings.SmoothIterations));
-    }
-  }
-  catch (const InputError & error)
-  {
-    throw InputError("--image '" + settings.Image + "' (" + what.str() + "): " + error.what());
-  }
-  const double extractSeconds = SecondsSince(extractStart);
+  const FloatImageType::Pointer image = ReadImage<FloatImageType>(path, option);
+  return ScalarVolumeFromImage(image.GetPointer());
+}
 
-  Eigen::VectorXd scalars;
-  ScalarVolume colourVolume;
-  if (!settings.ColorBy.empty())
+/** The three slices into --slices; returns their paths. */
+std::vector<std::string>
+WriteIsosurfaceSlices(const IsosurfaceCommandSettings & settings,
+                      const ScalarVolume & volume,
+                      const ScalarVolume & colour,
+                      StagedOutputs & staged)
+{
+  PointMatrix<3> landmarks(0, 3);
+  if (!settings.Landmarks.empty())
   {
-    const ImageInformation colourInformation = ReadImageInformation(settings.ColorBy, "--color-by");
-    if (colourInformation.Dimension != 3)
-    {
-      throw InputError("--color-by '" + settings.ColorBy + "' is not a 3-D scalar image");
-    }
-    const FloatImageType::Pointer colour = ReadImage<FloatImageType>(settings.ColorBy, "--color-by");
-    colourVolume = ScalarVolumeFromImage(colour.GetPointer());
-    scalars = SampleVolume(colourVolume, surface.Vertices, 0.0);
-    surface.PointData.push_back(NamedArray{ std::filesystem::path(settings.ColorBy).stem().stem().string(), scalars });
+    landmarks = ReadLandmarkSet(settings.Landmarks).Points;
   }
-
-  const auto checkStart = Clock::now();
-  const SurfaceCheckReport check = CheckSurface(surface, true);
-  const double checkSeconds = SecondsSince(checkStart);
-  WriteSurface(staged.Stage(settings.Output), surface);
-
-  double renderSeconds = 0.0;
-  if (!settings.PNG.empty())
+  if (!settings.ColorBy.empty() && !SameVolumeGrid(colour, volume))
   {
-    const auto renderStart = Clock::now();
-    SurfaceRenderingOptions options;
-    std::tie(options.Width, options.Height) = ParseSize(settings.Size);
-    options.Camera = ParseCameraPreset(settings.Camera, "--camera");
-    if (!settings.Range.empty())
-    {
-      std::tie(options.ScalarMinimum, options.ScalarMaximum) = ParseRange(settings.Range);
-    }
-    options.ScalarTitle =
-      settings.ColorBy.empty() ? "" : std::filesystem::path(settings.ColorBy).stem().stem().string();
-    RenderedSurface rendered;
-    rendered.Surface = surface;
-    rendered.Scalars = scalars;
-    RenderSurfacesToPNG({ rendered }, options, staged.Stage(settings.PNG));
-    renderSeconds = SecondsSince(renderStart);
+    throw InputError("--slices: the --color-by image '" + settings.ColorBy + "' lies on another grid than '" +
+                     settings.Image + "'; an overlay must share the image's grid");
   }
-
+  SliceImageOptions slice;
+  if (!settings.Range.empty())
+  {
+    std::tie(slice.OverlayMinimum, slice.OverlayMaximum) = ParseRange(settings.Range);
+  }
   std::vector<std::string> slices;
-  if (!settings.Slices.empty())
+  std::array<std::string, 3> staging;
+  for (const char * name : { "slice-axial.png", "slice-coronal.png", "slice-sagittal.png" })
   {
-    PointMatrix<3> landmarks(0, 3);
-    if (!settings.Landmarks.empty())
-    {
-      landmarks = ReadLandmarkSet(settings.Landmarks).Points;
-    }
-    if (!settings.ColorBy.empty() &&
-        (colourVolume.Size != volume.Size || !colourVolume.Origin.isApprox(volume.Origin, 1e-6) ||
-         !colourVolume.Spacing.isApprox(volume.Spacing, 1e-6) ||
-         !colourVolume.Direction.isApprox(volume.Direction, 1e-6)))
-    {
-      throw InputError("--slices: the --color-by image '" + settings.ColorBy + "' lies on another grid than '" +
-                       settings.Image + "'; an overlay must share the image's grid");
-    }
-    const Eigen::RowVector3d centre = landmarks.rows() > 0 ? Eigen::RowVector3d(landmarks.colwise().mean())
-                                                           : Eigen::RowVector3d::Constant(std::nan(""));
-    const std::pair<SliceOrientation, const char *> views[] = { { SliceOrientation::Axial, "slice-axial.png" },
-                                                                { SliceOrientation::Coronal, "slice-coronal.png" },
-                                                                { SliceOrientation::Sagittal, "slice-sagittal.png" } };
-    for (const auto & [orientation, name] : views)
-    {
-      SliceImageOptions slice;
-      slice.Orientation = orientation;
-      slice.Position =
-        centre(orientation == SliceOrientation::Sagittal ? 0 : (orientation == SliceOrientation::Coronal ? 1 : 2));
-      if (!settings.Range.empty())
-      {
-        std::tie(slice.OverlayMinimum, slice.OverlayMaximum) = ParseRange(settings.Range);
-      }
-      const std::string path = (std::filesystem::path(settings.Slices) / name).string();
-      WriteSlicePNG(volume, colourVolume, landmarks, slice, staged.Stage(path));
-      slices.push_back(path);
-    }
+    slices.push_back((std::filesystem::path(settings.Slices) / name).string());
+    staging[slices.size() - 1] = staged.Stage(slices.back());
   }
+  WriteOrthogonalSlicePNGs(volume, colour, landmarks, slice, staging);
+  return slices;
+}
 
-  nlohmann::json report = CheckJSON(check);
-  report["command"] = "isosurface";
-  report["version"] = VersionString();
-  report["image"] = settings.Image;
-  report["label"] = settings.Label ? nlohmann::json(*settings.Label) : nlohmann::json(nullptr);
-  report["threshold"] = settings.Threshold ? nlohmann::json(*settings.Threshold) : nlohmann::json(nullptr);
-  report["smooth_iterations"] = settings.SmoothIterations;
-  report["enclosed_volume"] = SignedVolume(surface);
-  if (scalars.size() > 0)
-  {
-    report["color_by"] = { { "image", settings.ColorBy },
-                           { "min", scalars.minCoeff() },
-                           { "max", scalars.maxCoeff() },
-                           { "vertices_at_or_below_0", (scalars.array() <= 0.0).count() } };
-  }
-  else
-  {
-    report["color_by"] = nullptr;
-  }
-  report["outputs"] = {
-    { "surface", settings.Output }, { "png", settings.PNG }, { "slices", slices }, { "report", settings.Report }
-  };
-  report["seconds"] = { { "extract", extractSeconds },
-                        { "checks", checkSeconds },
-                        { "render", renderSeconds },
-                        { "total", SecondsSince(start) } };
-  if (!settings.Report.empty())
-  {
-    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
-  }
-  staged.Commit();
-
-  out << std::setprecision(6) << "foldfree isosurface: '" << settings.Image << "', " << what.str() << ": "
+void
+PrintIsosurfaceSummary(const IsosurfaceCommandSettings & settings,
+                       const IsosurfaceAnalysis & analysis,
+                       const std::vector<std::string> & slices,
+                       std::ostream & out)
+{
+  const SurfaceCheckReport & check = analysis.Check;
+  out << std::setprecision(6) << "foldfree isosurface: '" << settings.Image << "', " << analysis.What << ": "
       << check.Vertices << " vertices, " << check.Triangles << " triangles\n"
       << "components " << check.Components << ", Euler characteristic " << check.EulerCharacteristic
       << ", boundary edges " << check.BoundaryEdges << ", non-manifold edges " << check.NonManifoldEdges
       << ", self-intersecting triangle pairs " << check.SelfIntersectingPairs << "\n";
-  if (scalars.size() > 0)
+  if (analysis.Scalars.size() > 0)
   {
-    out << "'" << settings.ColorBy << "' at the vertices: min " << scalars.minCoeff() << ", max " << scalars.maxCoeff()
-        << "\n";
+    out << "'" << settings.ColorBy << "' at the vertices: min " << analysis.Scalars.minCoeff() << ", max "
+        << analysis.Scalars.maxCoeff() << "\n";
   }
   out << "wrote:\n  surface '" << settings.Output << "'\n";
   if (!settings.PNG.empty())
@@ -270,21 +164,79 @@ RunIsosurface(const IsosurfaceSettings & settings, std::ostream & out)
   {
     out << "  report  '" << settings.Report << "'\n";
   }
-  return ExitSuccess;
 }
-} // namespace
+
+nlohmann::json
+OptionalPath(const std::string & path)
+{
+  return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+}
 
 int
-RunIsosurfaceCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+RunIsosurface(const IsosurfaceCommandSettings & settings, std::ostream & out)
 {
-  IsosurfaceSettings settings;
-  CLI::App app{ "Extract the surface of a label region or a threshold of a volume (flying edges, in the image's\n"
-                "physical LPS space, so it overlays ITK results and 3D Slicer models), and measure it: connected\n"
-                "components, Euler characteristic, boundary and non-manifold edges, self-intersecting triangle\n"
-                "pairs. Compared before and after a warp, these numbers show a fold (thesis Fig. 4-5). Optionally\n"
-                "colour it by a scalar volume (e.g. foldfree warp --jacobian) and render a PNG offscreen (needs an X\n"
-                "display: run under xvfb-run -a on a server).",
-                "foldfree isosurface" };
+  const auto start = Clock::now();
+  StagedOutputs staged;
+  const ScalarVolume volume = ReadVolume(settings.Image, "--image");
+  ScalarVolume colour;
+  const std::string colourName = std::filesystem::path(settings.ColorBy).stem().stem().string();
+  if (!settings.ColorBy.empty())
+  {
+    colour = ReadVolume(settings.ColorBy, "--color-by");
+  }
+  const IsosurfaceAnalysis analysis =
+    AnalyzeIsosurface(volume,
+                      colour,
+                      colourName,
+                      { settings.Label, settings.Threshold, settings.SmoothIterations },
+                      "--image '" + settings.Image + "'");
+  WriteSurface(staged.Stage(settings.Output), analysis.Surface);
+  double renderSeconds = 0.0;
+  if (!settings.PNG.empty())
+  {
+    const auto renderStart = Clock::now();
+    SurfaceRenderingOptions options;
+    std::tie(options.Width, options.Height) = ParseSize(settings.Size);
+    options.Camera = ParseCameraPreset(settings.Camera, "--camera");
+    if (!settings.Range.empty())
+    {
+      std::tie(options.ScalarMinimum, options.ScalarMaximum) = ParseRange(settings.Range);
+    }
+    options.ScalarTitle = settings.ColorBy.empty() ? "" : colourName;
+    RenderSurfacesToPNG({ RenderedSurface{ analysis.Surface, analysis.Scalars } }, options, staged.Stage(settings.PNG));
+    renderSeconds = SecondsSince(renderStart);
+  }
+  const std::vector<std::string> slices =
+    settings.Slices.empty() ? std::vector<std::string>() : WriteIsosurfaceSlices(settings, volume, colour, staged);
+
+  nlohmann::json report = ReportEnvelope("isosurface", VersionString());
+  report["inputs"] = { { "image", settings.Image },
+                       { "color_by", OptionalPath(settings.ColorBy) },
+                       { "landmarks", OptionalPath(settings.Landmarks) } };
+  report.update(analysis.ToJSON());
+  if (!settings.ColorBy.empty())
+  {
+    report["color_by"]["image"] = settings.ColorBy;
+  }
+  report["outputs"] = { { "surface", settings.Output },
+                        { "png", OptionalPath(settings.PNG) },
+                        { "slices", slices },
+                        { "report", OptionalPath(settings.Report) } };
+  report["seconds"] = { { "extract", analysis.ExtractSeconds },
+                        { "checks", analysis.CheckSeconds },
+                        { "render", renderSeconds },
+                        { "total", SecondsSince(start) } };
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+  PrintIsosurfaceSummary(settings, analysis, slices, out);
+  return ExitSuccess;
+}
+void
+AddIsosurfaceOptions(CLI::App & app, IsosurfaceCommandSettings & settings)
+{
   app.add_option("-i,--image", settings.Image, "3-D volume or label map (NIfTI, MetaImage, NRRD)")->required();
   auto * label = app.add_option("--label", settings.Label, "Extract the region whose value is this label");
   auto * threshold =
@@ -321,6 +273,81 @@ RunIsosurfaceCommand(const std::vector<std::string> & args, std::ostream & out, 
                  "JSON report: components, euler_characteristic, non_manifold_edges, self_intersecting_pairs, "
                  "triangles, ...");
   app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
+}
+
+/** Before any work: the outputs may be written and are not inputs, and the picture options and display are usable. */
+void
+CheckIsosurfaceFiles(const IsosurfaceCommandSettings & settings)
+{
+  for (const auto & [path, option] : { std::pair<std::string, std::string>{ settings.Output, "--output" },
+                                       { settings.PNG, "--png" },
+                                       { settings.Report, "--report" } })
+  {
+    if (!path.empty())
+    {
+      CheckOutputPath(path, settings.Force, option);
+    }
+  }
+  CheckDistinctPaths({ settings.Image, settings.ColorBy, settings.Landmarks },
+                     { settings.Output, settings.PNG, settings.Report });
+  if (!settings.Slices.empty())
+  {
+    if (!std::filesystem::is_directory(settings.Slices))
+    {
+      throw InputError("--slices '" + settings.Slices + "': not a folder (create it first)");
+    }
+    for (const char * name : { "slice-axial.png", "slice-coronal.png", "slice-sagittal.png" })
+    {
+      CheckOutputPath((std::filesystem::path(settings.Slices) / name).string(), settings.Force, "--slices");
+    }
+    if (!settings.Range.empty())
+    {
+      ParseRange(settings.Range);
+    }
+  }
+  if (!settings.Landmarks.empty() && settings.Slices.empty())
+  {
+    throw InputError("--landmarks '" + settings.Landmarks + "': landmarks are drawn on --slices only");
+  }
+  const std::string type = LowerCaseExtension(settings.Output);
+  if (type != ".vtp" && type != ".stl" && type != ".ply" && type != ".obj" && type != ".off")
+  {
+    throw InputError("--output '" + settings.Output + "': surfaces are written as .vtp, .stl, .ply, .obj or .off");
+  }
+  if (!settings.PNG.empty())
+  {
+    if (LowerCaseExtension(settings.PNG) != ".png")
+    {
+      throw InputError("--png '" + settings.PNG + "': the picture is written as .png");
+    }
+    ParseSize(settings.Size);
+    ParseCameraPreset(settings.Camera, "--camera");
+    if (!settings.Range.empty())
+    {
+      ParseRange(settings.Range);
+    }
+    std::string reason;
+    if (!CanRenderOffscreen(reason))
+    {
+      throw InputError("--png '" + settings.PNG + "': cannot render here (" + reason +
+                       "); run under xvfb-run -a, or leave out --png");
+    }
+  }
+}
+} // namespace
+
+int
+RunIsosurfaceCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  IsosurfaceCommandSettings settings;
+  CLI::App app{ "Extract the surface of a label region or a threshold of a volume (flying edges, in the image's\n"
+                "physical LPS space, so it overlays ITK results and 3D Slicer models), and measure it: connected\n"
+                "components, Euler characteristic, boundary and non-manifold edges, self-intersecting triangle\n"
+                "pairs. Compared before and after a warp, these numbers show a fold (thesis Fig. 4-5). Optionally\n"
+                "colour it by a scalar volume (e.g. foldfree warp --jacobian) and render a PNG offscreen (needs an X\n"
+                "display: run under xvfb-run -a on a server).",
+                "foldfree isosurface" };
+  AddIsosurfaceOptions(app, settings);
   if (const auto done = ParseCommandLine(app, args, out, err))
   {
     return *done;
@@ -330,67 +357,13 @@ RunIsosurfaceCommand(const std::vector<std::string> & args, std::ostream & out, 
     app.exit(CLI::RequiredError("--label or --threshold"), out, err);
     return ExitUsage;
   }
-  return RunReportingErrors(
-    "isosurface",
-    err,
-    [&]() -> int
-    {
-      for (const auto & [path, option] : { std::pair<std::string, std::string>{ settings.Output, "--output" },
-                                           { settings.PNG, "--png" },
-                                           { settings.Report, "--report" } })
-      {
-        if (!path.empty())
-        {
-          CheckOutputPath(path, settings.Force, option);
-        }
-      }
-      CheckDistinctPaths({ settings.Image, settings.ColorBy, settings.Landmarks },
-                         { settings.Output, settings.PNG, settings.Report });
-      if (!settings.Slices.empty())
-      {
-        if (!std::filesystem::is_directory(settings.Slices))
-        {
-          throw InputError("--slices '" + settings.Slices + "': not a folder (create it first)");
-        }
-        for (const char * name : { "slice-axial.png", "slice-coronal.png", "slice-sagittal.png" })
-        {
-          CheckOutputPath((std::filesystem::path(settings.Slices) / name).string(), settings.Force, "--slices");
-        }
-        if (!settings.Range.empty())
-        {
-          ParseRange(settings.Range);
-        }
-      }
-      if (!settings.Landmarks.empty() && settings.Slices.empty())
-      {
-        throw InputError("--landmarks '" + settings.Landmarks + "': landmarks are drawn on --slices only");
-      }
-      const std::string type = LowerCaseExtension(settings.Output);
-      if (type != ".vtp" && type != ".stl" && type != ".ply" && type != ".obj" && type != ".off")
-      {
-        throw InputError("--output '" + settings.Output + "': surfaces are written as .vtp, .stl, .ply, .obj or .off");
-      }
-      if (!settings.PNG.empty())
-      {
-        if (LowerCaseExtension(settings.PNG) != ".png")
-        {
-          throw InputError("--png '" + settings.PNG + "': the picture is written as .png");
-        }
-        ParseSize(settings.Size);
-        ParseCameraPreset(settings.Camera, "--camera");
-        if (!settings.Range.empty())
-        {
-          ParseRange(settings.Range);
-        }
-        std::string reason;
-        if (!CanRenderOffscreen(reason))
-        {
-          throw InputError("--png '" + settings.PNG + "': cannot render here (" + reason +
-                           "); run under xvfb-run -a, or leave out --png");
-        }
-      }
-      return RunIsosurface(settings, out);
-    });
+  return RunReportingErrors("isosurface",
+                            err,
+                            [&]() -> int
+                            {
+                              CheckIsosurfaceFiles(settings);
+                              return RunIsosurface(settings, out);
+                            });
 }
 
 } // namespace foldfree

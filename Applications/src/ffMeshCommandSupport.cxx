@@ -1,11 +1,8 @@
 #include "ffMeshCommandSupport.h"
 
 #include "ffCommand.h"
-#include "ffFoldoverFreeDeformation.h"
 #include "ffImageCommandSupport.h"
 #include "ffInputError.h"
-#include "ffLandmarkFileIO.h"
-#include "ffTriangleMeshTopology.h"
 
 namespace foldfree
 {
@@ -93,74 +90,23 @@ CheckMeshCommandOutputs(const MeshPairSettings & pair,
 void
 PrintMeshPairDeformation(std::ostream & out, const MeshPair & pair)
 {
-  if (pair.Deformation.is_null())
+  if (!pair.Deformation)
   {
     return;
   }
-  out << "Md: --before under the foldover-free map of " << pair.Deformation["landmarks"].get<int>()
-      << " landmark pairs (" << pair.Deformation["iterations"].get<std::size_t>() << " iterations, residual "
-      << pair.Deformation["max_landmark_residual"].get<double>() << ", min det J at the vertices "
-      << pair.Deformation["min_det_j_at_vertices"].get<double>() << ")\n";
+  out << "Md: --before under the foldover-free map of " << pair.Deformation->Landmarks << " landmark pairs ("
+      << pair.Deformation->Iterations << " iterations, residual " << pair.Deformation->Residual
+      << ", min det J at the vertices " << pair.Deformation->MinimumVertexDeterminant << ")\n";
 }
 
 nlohmann::json
-TriangleQualityJSON(const TriangleQuality & quality)
+MeshPairInputsJSON(const MeshPairSettings & settings)
 {
-  return { { "min_angle_degrees", quality.MinimumAngle },
-           { "share_below_15_degrees", quality.ShareBelow15Degrees },
-           { "mean_aspect_ratio", quality.MeanAspectRatio },
-           { "max_aspect_ratio", quality.MaximumAspectRatio } };
-}
-
-MeshPair
-ReadMeshPair(const MeshPairSettings & settings)
-{
-  if (settings.After.empty() == settings.Landmarks.empty())
-  {
-    throw InputError("give the deformed mesh with --after, or the landmarks that make it with --landmarks");
-  }
-  MeshPair pair;
-  pair.Before = ReadSurface(settings.Before);
-  const TriangleMatrix & triangles = pair.Before.Triangles;
-  pair.BoundaryLoops =
-    BoundaryLoops(triangles, pair.Before.Vertices.rows(), "--before '" + settings.Before + "'").size();
-  pair.After.Triangles = triangles;
-  if (!settings.After.empty())
-  {
-    const TriangleSurface after = ReadSurface(settings.After);
-    if (pair.Before.Vertices.rows() != after.Vertices.rows() || triangles.rows() != after.Triangles.rows() ||
-        triangles != after.Triangles)
-    {
-      throw InputError("--before '" + settings.Before + "' and --after '" + settings.After +
-                       "': different connectivity (" + std::to_string(pair.Before.Vertices.rows()) + " vs " +
-                       std::to_string(after.Vertices.rows()) + " vertices, " + std::to_string(triangles.rows()) +
-                       " vs " + std::to_string(after.Triangles.rows()) +
-                       " triangles; the triangles must be the same, in the same order)");
-    }
-    pair.After.Vertices = after.Vertices;
-    return pair;
-  }
-  const LandmarkPairs landmarks = ReadLandmarkPairs(settings.Landmarks);
-  if (landmarks.Fixed.cols() != 3)
-  {
-    throw InputError("--landmarks '" + settings.Landmarks + "': the mesh is 3-D, the landmarks are not");
-  }
-  const PointMatrix<3> source = landmarks.Fixed;
-  const PointMatrix<3> target = landmarks.Moving;
-  const DeformationResult<3> deformation = DeformFoldoverFree<3>(pair.Before.Vertices, source, target);
-  if (!deformation.Converged || !deformation.LogJacobianDeterminant.allFinite())
-  {
-    throw InputError("--landmarks '" + settings.Landmarks + "': the foldover-free map of --before '" + settings.Before +
-                     "' did not reach the landmarks (" + deformation.StopReason + ", largest residual " +
-                     std::to_string(deformation.Residual) + ")");
-  }
-  pair.After.Vertices = deformation.Positions;
-  pair.Deformation = { { "landmarks", landmarks.Fixed.rows() },
-                       { "iterations", deformation.Iterations.size() },
-                       { "max_landmark_residual", deformation.Residual },
-                       { "min_det_j_at_vertices", deformation.MinimumJacobianDeterminant() },
-                       { "rerouted_pairs", deformation.ReroutedPairs } };
-  return pair;
+  const auto path = [](const std::string & file)
+  { return file.empty() ? nlohmann::json(nullptr) : nlohmann::json(file); };
+  return { { "before", settings.Before },
+           { "after", path(settings.After) },
+           { "landmarks", path(settings.Landmarks) } };
 }
 
 } // namespace foldfree

@@ -7,6 +7,7 @@
 #include "ffFaceValuePictures.h"
 #include "ffInputError.h"
 #include "ffMeshCommandSupport.h"
+#include "ffReportJSON.h"
 #include "ffSkinSliding.h"
 #include "ffSurfaceIO.h"
 #include "ffTriangleMeshTopology.h"
@@ -36,18 +37,16 @@ struct SkinSlideSettings
   bool Force{ false };
 };
 
-
-} // namespace
-
-int
-RunSkinSlideCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+/** A file of the report's outputs: its path, or null when the option was not given. */
+nlohmann::json
+OptionalPath(const std::string & path)
 {
-  SkinSlideSettings settings;
-  CLI::App app{ "Skin sliding of a deformed triangle mesh pair (thesis Ch. 6 Sec. 6.2): partition into stretch / "
-                "compression regions, tangent-plane smoothing of the deformed patches so the skinny triangles become "
-                "well-shaped, then the detail of --before restored on the smoothed --after, the patch boundaries "
-                "fixed.",
-                "foldfree skinslide" };
+  return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+}
+
+void
+AddSkinSlideOptions(CLI::App & app, SkinSlideSettings & settings)
+{
   AddMeshPairOptions(app, settings.Pair);
   app
     .add_option("-o,--output",
@@ -91,120 +90,116 @@ RunSkinSlideCommand(const std::vector<std::string> & args, std::ostream & out, s
                         "Render Md and the result side by side, each face coloured by its smallest angle (0-60 "
                         "degrees; under 15 highlighted)");
   app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
+}
+
+void
+PrintSkinSlideSummary(const SkinSlideSettings & settings,
+                      const MeshPair & meshes,
+                      const SkinSlidingReport & sliding,
+                      std::ostream & out)
+{
+  const TriangleMatrix & triangles = meshes.Before.Triangles;
+  out << "foldfree skinslide: " << meshes.Before.Vertices.rows() << " vertices, " << triangles.rows() << " triangles, "
+      << settings.Method << "\n"
+      << sliding.Regions << " regions (" << sliding.DeformedRegions << " deformed), " << sliding.DeformedFaces
+      << " deformed faces, " << sliding.MovedVertices << " moved vertices\n"
+      << std::setprecision(4) << "deformed faces: min angle " << sliding.Before.MinimumAngle << " -> "
+      << sliding.After.MinimumAngle << " deg, share under 15 deg " << sliding.Before.ShareBelow15Degrees << " -> "
+      << sliding.After.ShareBelow15Degrees << "\n"
+      << "detail error " << sliding.DetailError << " (mean edges), volume change " << sliding.VolumeChange
+      << ", flipped faces " << sliding.FlippedFaces << "\n";
+}
+
+int
+RunSkinSlide(const SkinSlideSettings & settings, std::ostream & out)
+{
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  SurfaceRenderingOptions picture =
+    CheckMeshCommandOutputs(settings.Pair, settings.Picture, settings.Output, settings.Report, settings.Force);
+  const MeshPair meshes = ReadMeshPair(settings.Pair);
+  const TriangleMatrix & triangles = meshes.Before.Triangles;
+  const double readSeconds = SecondsSince(start);
+  SkinSlidingOptions options;
+  options.Smoothing.MaximumIterations = settings.SmoothingIterations;
+  options.SmoothRegionsSeparately = !settings.RegionsTogether;
+  options.ResampleByEmbedding = settings.Resample == "embedding";
+  options.NormalDetailOnly = !settings.FullDetail;
+  const MeshPairSkinSliding result = SkinSlideMeshPair(
+    meshes,
+    settings.Method == "graph-laplacian" ? SkinSlidingMethod::GraphLaplacian : SkinSlidingMethod::LinearInterpolation,
+    options);
+  const SkinSlidingReport & sliding = result.Report;
+  const auto writeStart = Clock::now();
+  StagedOutputs staged;
+  const TriangleSurface slid = result.SlidSurface(triangles);
+  WriteSurface(staged.Stage(settings.Output), slid);
+  if (!settings.Pair.WriteAfter.empty())
+  {
+    WriteSurface(staged.Stage(settings.Pair.WriteAfter), meshes.After);
+  }
+  if (!settings.Picture.PNG.empty())
+  {
+    picture.ScalarMinimum = 0.0;
+    picture.ScalarMaximum = 60.0;
+    picture.ScalarTitle = "smallest angle";
+    picture.HighlightBelow = 15.0;
+    RenderFaceValuesToPNG({ { meshes.After, SmallestAngles(meshes.After.Vertices, triangles) },
+                            { slid, SmallestAngles(result.Positions, triangles) } },
+                          picture,
+                          staged.Stage(settings.Picture.PNG));
+  }
+  nlohmann::json report = ReportEnvelope("skinslide", VersionString());
+  report["inputs"] = MeshPairInputsJSON(settings.Pair);
+  if (meshes.Deformation)
+  {
+    report["deformation"] = meshes.Deformation->ToJSON();
+  }
+  report["vertices"] = meshes.Before.Vertices.rows();
+  report["triangles"] = triangles.rows();
+  report["boundary_loops"] = meshes.BoundaryLoops;
+  report.update(result.ToJSON());
+  report["outputs"] = { { "mesh", settings.Output },
+                        { "after", OptionalPath(settings.Pair.WriteAfter) },
+                        { "png", OptionalPath(settings.Picture.PNG) },
+                        { "report", OptionalPath(settings.Report) } };
+  report["seconds"] = { { "reading", readSeconds }, { "writing", SecondsSince(writeStart) } };
+  for (const auto & [step, value] : sliding.Seconds)
+  {
+    report["seconds"][step] = value;
+  }
+  report["seconds"]["total"] = SecondsSince(start);
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+  PrintSkinSlideSummary(settings, meshes, sliding, out);
+  PrintMeshPairDeformation(out, meshes);
+  PrintWrittenFiles(out,
+                    { { "result mesh", settings.Output },
+                      { "deformed mesh Md", settings.Pair.WriteAfter },
+                      { "report", settings.Report } });
+  return ExitSuccess;
+}
+
+} // namespace
+
+int
+RunSkinSlideCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  SkinSlideSettings settings;
+  CLI::App app{ "Skin sliding of a deformed triangle mesh pair (thesis Ch. 6 Sec. 6.2): partition into stretch / "
+                "compression regions, tangent-plane smoothing of the deformed patches so the skinny triangles become "
+                "well-shaped, then the detail of --before restored on the smoothed --after, the patch boundaries "
+                "fixed.",
+                "foldfree skinslide" };
+  AddSkinSlideOptions(app, settings);
   if (const auto done = ParseCommandLine(app, args, out, err))
   {
     return *done;
   }
-  return RunReportingErrors(
-    "skinslide",
-    err,
-    [&]() -> int
-    {
-      using Clock = std::chrono::steady_clock;
-      const auto start = Clock::now();
-      SurfaceRenderingOptions picture =
-        CheckMeshCommandOutputs(settings.Pair, settings.Picture, settings.Output, settings.Report, settings.Force);
-      const MeshPair meshes = ReadMeshPair(settings.Pair);
-      const TriangleSurface & before = meshes.Before;
-      const TriangleSurface & after = meshes.After;
-      const TriangleMatrix & triangles = before.Triangles;
-      const std::size_t loops = meshes.BoundaryLoops;
-      const double readSeconds = SecondsSince(start);
-
-      SkinSlidingOptions options;
-      options.Smoothing.MaximumIterations = settings.SmoothingIterations;
-      options.SmoothRegionsSeparately = !settings.RegionsTogether;
-      options.ResampleByEmbedding = settings.Resample == "embedding";
-      options.NormalDetailOnly = !settings.FullDetail;
-      const SkinSlidingMethod method = settings.Method == "graph-laplacian" ? SkinSlidingMethod::GraphLaplacian
-                                                                            : SkinSlidingMethod::LinearInterpolation;
-      SkinSlidingReport sliding;
-      const PointMatrix<3> result = SkinSlide(before.Vertices, after.Vertices, triangles, method, sliding, options);
-
-      TriangleSurface slid;
-      slid.Vertices = result;
-      slid.Triangles = triangles;
-      slid.CellData.push_back({ "Region", sliding.Partition.Region.cast<double>() });
-      slid.CellData.push_back({ "Label", sliding.Partition.Label.cast<double>() });
-      const auto writeStart = Clock::now();
-      StagedOutputs staged;
-      WriteSurface(staged.Stage(settings.Output), slid);
-      if (!settings.Pair.WriteAfter.empty())
-      {
-        WriteSurface(staged.Stage(settings.Pair.WriteAfter), after);
-      }
-      if (!settings.Picture.PNG.empty())
-      {
-        picture.ScalarMinimum = 0.0;
-        picture.ScalarMaximum = 60.0;
-        picture.ScalarTitle = "smallest angle";
-        picture.HighlightBelow = 15.0;
-        RenderFaceValuesToPNG(
-          { { after, SmallestAngles(after.Vertices, triangles) }, { slid, SmallestAngles(result, triangles) } },
-          picture,
-          staged.Stage(settings.Picture.PNG));
-      }
-      const double writeSeconds = SecondsSince(writeStart);
-      nlohmann::json report;
-      report["command"] = "skinslide";
-      report["version"] = VersionString();
-      report["before"] = settings.Pair.Before;
-      report["after"] = settings.Pair.After.empty() ? settings.Pair.WriteAfter : settings.Pair.After;
-      if (!meshes.Deformation.is_null())
-      {
-        report["deformation"] = meshes.Deformation;
-        report["deformation"]["landmark_file"] = settings.Pair.Landmarks;
-      }
-      report["method"] = settings.Method;
-      report["vertices"] = before.Vertices.rows();
-      report["triangles"] = triangles.rows();
-      report["boundary_loops"] = loops;
-      report["smoothing_iterations"] = settings.SmoothingIterations;
-      report["regions_separately"] = options.SmoothRegionsSeparately;
-      report["resample"] = settings.Resample;
-      report["normal_detail_only"] = options.NormalDetailOnly;
-      report["resampled_patches"] = sliding.ResampledPatches;
-      report["identity_patches"] = sliding.IdentityPatches;
-      report["circle_embedded_patches"] = sliding.CircleEmbeddedPatches;
-      report["regions"] = sliding.Regions;
-      report["deformed_regions"] = sliding.DeformedRegions;
-      report["deformed_faces"] = sliding.DeformedFaces;
-      report["moved_vertices"] = sliding.MovedVertices;
-      report["quality_before"] = TriangleQualityJSON(sliding.Before);
-      report["quality_after"] = TriangleQualityJSON(sliding.After);
-      report["detail_error"] = sliding.DetailError;
-      report["volume_change"] = sliding.VolumeChange;
-      report["mean_surface_distance"] = sliding.MeanSurfaceDistance;
-      report["max_surface_distance"] = sliding.MaximumSurfaceDistance;
-      report["flipped_faces"] = sliding.FlippedFaces;
-      nlohmann::json seconds = { { "reading", readSeconds }, { "writing", writeSeconds } };
-      for (const auto & [step, value] : sliding.Seconds)
-      {
-        seconds[step] = value;
-      }
-      seconds["total"] = SecondsSince(start);
-      report["seconds"] = seconds;
-      if (!settings.Report.empty())
-      {
-        WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
-      }
-      staged.Commit();
-      out << "foldfree skinslide: " << before.Vertices.rows() << " vertices, " << triangles.rows() << " triangles, "
-          << settings.Method << "\n"
-          << sliding.Regions << " regions (" << sliding.DeformedRegions << " deformed), " << sliding.DeformedFaces
-          << " deformed faces, " << sliding.MovedVertices << " moved vertices\n"
-          << std::setprecision(4) << "deformed faces: min angle " << sliding.Before.MinimumAngle << " -> "
-          << sliding.After.MinimumAngle << " deg, share under 15 deg " << sliding.Before.ShareBelow15Degrees << " -> "
-          << sliding.After.ShareBelow15Degrees << "\n"
-          << "detail error " << sliding.DetailError << " (mean edges), volume change " << sliding.VolumeChange
-          << ", flipped faces " << sliding.FlippedFaces << "\n";
-      PrintMeshPairDeformation(out, meshes);
-      PrintWrittenFiles(out,
-                        { { "result mesh", settings.Output },
-                          { "deformed mesh Md", settings.Pair.WriteAfter },
-                          { "report", settings.Report } });
-      return ExitSuccess;
-    });
+  return RunReportingErrors("skinslide", err, [&]() -> int { return RunSkinSlide(settings, out); });
 }
 
 } // namespace foldfree

@@ -7,9 +7,9 @@
 #include "ffFileExtension.h"
 #include "ffImageCommandSupport.h"
 #include "ffInputError.h"
-#include "ffIterationReport.h"
+#include "ffConstrainedTextureMap.h"
 #include "ffMeshOverlayPNG.h"
-#include "ffStretchMetrics.h"
+#include "ffReportJSON.h"
 #include "ffSurfaceIO.h"
 #include "ffSurfaceRendering.h"
 #include "ffTextureFiles.h"
@@ -42,20 +42,14 @@ struct TexMapSettings
   double Tolerance{ 1e-4 };
   unsigned int MaximumIterations{ 500 };
   bool NoSubdivision{ false };
+  bool CompareBaselines{ false };
   bool Force{ false };
   bool Quiet{ false };
 };
 
-} // namespace
-
-int
-RunTexMapCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+void
+AddTexMapOptions(CLI::App & app, TexMapSettings & settings)
 {
-  TexMapSettings settings;
-  CLI::App app{ "Texture-map a disk-like triangle mesh with interior positional constraints and no flipped triangle "
-                "(thesis Ch. 3): a mean-value embedding onto a convex domain (holes filled virtually), then the\n"
-                "foldover-free RBF re-parameterization with a free boundary.",
-                "foldfree texmap" };
   app.add_option("--mesh", settings.Mesh, "Disk-like triangle mesh (.off .obj .ply .stl .vtp), holes allowed")
     ->required();
   app
@@ -88,8 +82,9 @@ RunTexMapCommand(const std::vector<std::string> & args, std::ostream & out, std:
     "--png", settings.PNG, "Picture of the parameterization: triangles, constraints (blue) and targets (red)");
   app.add_option("-r,--report",
                  settings.Report,
-                 "JSON report: flipped_triangles, max_constraint_residual, stretch_l2, stretch_linf, added_vertices, "
-                 "iterations, the baselines' flipped triangles, timings");
+                 "JSON report (Documentation/foldfree-report.schema.json): solve, constraints (residuals), quality "
+                 "(folded triangles), stretch_l2, stretch_linf, added_vertices, timings; baselines with "
+                 "--compare-baselines");
   app.add_option("--boundary", settings.Boundary, "Initial convex domain of the outer boundary: circle or square")
     ->capture_default_str()
     ->check(CLI::IsMember({ "circle", "square" }));
@@ -108,216 +103,233 @@ RunTexMapCommand(const std::vector<std::string> & args, std::ostream & out, std:
     ->check(CLI::Range(1u, 100000u));
   app.add_flag(
     "--no-subdivision", settings.NoSubdivision, "Do not add Steiner vertices where the step stalls (Sec. 3.3)");
+  app.add_flag("--compare-baselines",
+               settings.CompareBaselines,
+               "Also compute the baselines, the one-shot RBF (Tang et al. 2003) and the constrained harmonic map, and "
+               "report their flipped triangles (report: baselines). Off by default: they are for comparison only");
   app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
   app.add_flag("-q,--quiet", settings.Quiet, "No per-iteration lines");
+}
+
+/** Before any work: the outputs may be written and are not inputs, the texture and the display are usable. Returns
+ * the texture --render draws (the checkerboard without --texture). */
+TextureImage
+CheckTexMapFiles(const TexMapSettings & settings, const std::string & material)
+{
+  if (LowerCaseExtension(settings.Output) != ".obj")
+  {
+    throw InputError("--output '" + settings.Output + "': the output is a Wavefront .obj");
+  }
+  for (const auto & [path, option] :
+       { std::pair<std::string, std::string>{ settings.PNG, "--png" }, { settings.Render, "--render" } })
+  {
+    if (!path.empty() && LowerCaseExtension(path) != ".png")
+    {
+      throw InputError(option + " '" + path + "': the picture is a .png");
+    }
+  }
+  for (const auto & [path, option] :
+       { std::pair<std::string, std::string>{ settings.Output, "--output" },
+         { settings.PNG, "--png" },
+         { settings.Render, "--render" },
+         { settings.Report, "--report" },
+         { settings.Texture.empty() ? std::string() : material, "--texture (the .mtl)" } })
+  {
+    if (!path.empty())
+    {
+      CheckOutputPath(path, settings.Force, option);
+    }
+  }
+  CheckDistinctPaths(
+    { settings.Mesh, settings.Constraints, settings.Texture },
+    { settings.Output, settings.PNG, settings.Render, settings.Report, settings.Texture.empty() ? "" : material });
+  // The texture and the display are checked before any work, so a bad one leaves nothing behind.
+  TextureImage texture;
+  if (!settings.Texture.empty())
+  {
+    texture = ReadTextureImage(settings.Texture);
+  }
+  if (!settings.View.empty() && !(Eigen::Vector3d(settings.View[0], settings.View[1], settings.View[2]).norm() > 0.0))
+  {
+    throw InputError("--view: the direction must be a non-zero, finite X,Y,Z");
+  }
+  if (!settings.Render.empty())
+  {
+    std::string reason;
+    if (!CanRenderOffscreen(reason))
+    {
+      throw InputError("--render '" + settings.Render + "': cannot render: " + reason);
+    }
+    if (settings.Texture.empty())
+    {
+      texture = CheckerboardTexture();
+    }
+  }
+  return texture;
+}
+
+/** The OBJ (and its material), the picture of the parameterization and the textured render. */
+void
+WriteTexMapOutputs(const TexMapSettings & settings,
+                   const std::string & material,
+                   const TextureConstraints & constraints,
+                   const ReparameterizationResult & result,
+                   const TextureImage & texture,
+                   StagedOutputs & staged)
+{
+  if (!settings.Texture.empty())
+  {
+    // map_Kd relative to the .mtl's folder, where viewers look for it.
+    const std::filesystem::path folder = std::filesystem::weakly_canonical(material).parent_path();
+    WriteTextureMaterial(
+      staged.Stage(material),
+      std::filesystem::weakly_canonical(settings.Texture).lexically_relative(folder).generic_string());
+  }
+  WriteTexturedOBJ(staged.Stage(settings.Output),
+                   result.Vertices,
+                   result.UV,
+                   result.Triangles,
+                   settings.Texture.empty() ? std::string() : std::filesystem::path(material).filename().string());
+  if (!settings.PNG.empty())
+  {
+    OverlayContent content;
+    content.ConstraintPositions.resize(constraints.Targets.rows(), 2);
+    for (std::size_t k = 0; k < constraints.Vertices.size(); ++k)
+    {
+      content.ConstraintPositions.row(Eigen::Index(k)) = result.UV.row(constraints.Vertices[k]);
+    }
+    content.Targets = constraints.Targets;
+    content.Frame.resize(4, 2);
+    content.Frame << 0, 0, 1, 0, 1, 1, 0, 1;
+    WriteMeshOverlayPNG(staged.Stage(settings.PNG),
+                        settings.PNG,
+                        OverlayView::FitTextureCoordinates(result.UV, 1024),
+                        result.UV,
+                        result.Triangles,
+                        content);
+  }
+  if (!settings.Render.empty())
+  {
+    TriangleSurface textured;
+    textured.Vertices = result.Vertices;
+    textured.Triangles = result.Triangles;
+    TexturedRenderingOptions rendering;
+    if (!settings.View.empty())
+    {
+      rendering.ViewDirection = Eigen::Vector3d(settings.View[0], settings.View[1], settings.View[2]);
+    }
+    RenderTexturedSurfaceToPNG(textured, result.UV, texture, rendering, staged.Stage(settings.Render));
+  }
+}
+
+void
+PrintTexMapSummary(const TextureMapResult & result, std::size_t constraints, std::ostream & out)
+{
+  const ReparameterizationResult & map = result.Map;
+  out << "foldfree texmap: " << result.InputVertices << " vertices, " << result.InputTriangles << " triangles, "
+      << result.BoundaryLoops << " boundary loop(s), " << constraints << " constraints\n"
+      << (map.Converged ? "converged" : "NOT converged") << " after " << map.Iterations.size()
+      << " iterations; max constraint residual " << std::setprecision(3) << map.Residual << ", flipped triangles "
+      << map.FlippedTriangles << ", added vertices " << map.AddedVertices << ", stretch L2 " << result.Stretch.L2
+      << " Linf " << result.Stretch.LInfinity << "\n";
+  if (result.OneShot && result.Harmonic)
+  {
+    out << "baselines: one-shot RBF flips " << result.OneShot->FlippedTriangles << ", constrained harmonic flips "
+        << result.Harmonic->FlippedTriangles << "\n";
+  }
+}
+
+int
+RunTexMap(const TexMapSettings & settings, std::ostream & out, std::ostream & err)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const std::string material = std::filesystem::path(settings.Output).replace_extension(".mtl").string();
+  const TextureImage texture = CheckTexMapFiles(settings, material);
+  const TriangleSurface surface = ReadSurface(settings.Mesh);
+  const TextureConstraints constraints = ReadTextureConstraints(settings.Constraints);
+
+  TextureMapSettings mapping;
+  mapping.Boundary = settings.Boundary == "square" ? ConvexBoundary::Square : ConvexBoundary::Circle;
+  mapping.Reparameterization.Deformation.Kernel = ParseKernelOption(settings.Kernel, "--kernel");
+  mapping.Reparameterization.Deformation.Tolerance = settings.Tolerance;
+  mapping.Reparameterization.Deformation.MaximumIterations = settings.MaximumIterations;
+  mapping.Reparameterization.Subdivide = !settings.NoSubdivision;
+  mapping.CompareBaselines = settings.CompareBaselines;
+  mapping.MeshContext = "--mesh '" + settings.Mesh + "'";
+  mapping.ConstraintsContext = "--constraints '" + settings.Constraints + "'";
+  if (!settings.Quiet)
+  {
+    mapping.Reparameterization.Deformation.Observer = [&err](const IterationRecord & record)
+    {
+      std::ostringstream line;
+      line << "  iteration " << std::setw(3) << record.Iteration << ": delta " << std::fixed << std::setprecision(4)
+           << record.StepLength << ", constraint residual " << std::scientific << std::setprecision(3)
+           << record.Residual;
+      ProgressLine(err, line.str());
+    };
+  }
+  const TextureMapResult result = ComputeConstrainedTextureMap(
+    surface.Vertices, surface.Triangles, constraints.Vertices, constraints.Targets, mapping);
+
+  StagedOutputs staged;
+  WriteTexMapOutputs(settings, material, constraints, result.Map, texture, staged);
+  nlohmann::json report = ReportEnvelope("texmap", VersionString());
+  report["inputs"] = { { "mesh", settings.Mesh },
+                       { "constraints", settings.Constraints },
+                       { "texture",
+                         settings.Texture.empty() ? nlohmann::json(nullptr) : nlohmann::json(settings.Texture) } };
+  report.update(result.ToJSON());
+  report["outputs"] = nlohmann::json::object();
+  for (const auto & [key, path] : { std::pair<const char *, std::string>{ "mesh", settings.Output },
+                                    { "material", settings.Texture.empty() ? std::string() : material },
+                                    { "png", settings.PNG },
+                                    { "render", settings.Render },
+                                    { "report", settings.Report } })
+  {
+    report["outputs"][key] = path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+  }
+  report["seconds"] = { { "embedding", result.EmbeddingSeconds },
+                        { "solve", result.SolveSeconds },
+                        { "baselines", result.BaselineSeconds },
+                        { "total", SecondsSince(start) } };
+  if (!settings.Report.empty())
+  {
+    WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
+  }
+  staged.Commit();
+  PrintTexMapSummary(result, constraints.Vertices.size(), out);
+  PrintWrittenFiles(out,
+                    { { "textured mesh", settings.Output },
+                      { "material", settings.Texture.empty() ? std::string() : material },
+                      { "picture", settings.PNG },
+                      { "textured render", settings.Render },
+                      { "report", settings.Report } });
+  if (!result.Map.Converged)
+  {
+    err << "foldfree texmap: the constraints were not all reached (largest residual " << result.Map.Residual
+        << "); the outputs are written and have " << result.Map.FlippedTriangles << " flipped triangles\n";
+    return ExitFailure;
+  }
+  return ExitSuccess;
+}
+
+} // namespace
+
+int
+RunTexMapCommand(const std::vector<std::string> & args, std::ostream & out, std::ostream & err)
+{
+  TexMapSettings settings;
+  CLI::App app{ "Texture-map a disk-like triangle mesh with interior positional constraints and no flipped triangle "
+                "(thesis Ch. 3): a mean-value embedding onto a convex domain (holes filled virtually), then the\n"
+                "foldover-free RBF re-parameterization with a free boundary.",
+                "foldfree texmap" };
+  AddTexMapOptions(app, settings);
   if (const auto done = ParseCommandLine(app, args, out, err))
   {
     return *done;
   }
   return RunReportingErrors(
-    "texmap",
-    err,
-    [&]() -> int
-    {
-      using Clock = std::chrono::steady_clock;
-      const auto start = Clock::now();
-      if (LowerCaseExtension(settings.Output) != ".obj")
-      {
-        throw InputError("--output '" + settings.Output + "': the output is a Wavefront .obj");
-      }
-      for (const auto & [path, option] :
-           { std::pair<std::string, std::string>{ settings.PNG, "--png" }, { settings.Render, "--render" } })
-      {
-        if (!path.empty() && LowerCaseExtension(path) != ".png")
-        {
-          throw InputError(option + " '" + path + "': the picture is a .png");
-        }
-      }
-      const std::string material = std::filesystem::path(settings.Output).replace_extension(".mtl").string();
-      for (const auto & [path, option] :
-           { std::pair<std::string, std::string>{ settings.Output, "--output" },
-             { settings.PNG, "--png" },
-             { settings.Render, "--render" },
-             { settings.Report, "--report" },
-             { settings.Texture.empty() ? std::string() : material, "--texture (the .mtl)" } })
-      {
-        if (!path.empty())
-        {
-          CheckOutputPath(path, settings.Force, option);
-        }
-      }
-      CheckDistinctPaths(
-        { settings.Mesh, settings.Constraints, settings.Texture },
-        { settings.Output, settings.PNG, settings.Render, settings.Report, settings.Texture.empty() ? "" : material });
-      // The texture and the display are checked before any work, so a bad one leaves nothing behind.
-      TextureImage texture;
-      if (!settings.Texture.empty())
-      {
-        texture = ReadTextureImage(settings.Texture);
-      }
-      if (!settings.View.empty() &&
-          !(Eigen::Vector3d(settings.View[0], settings.View[1], settings.View[2]).norm() > 0.0))
-      {
-        throw InputError("--view: the direction must be a non-zero, finite X,Y,Z");
-      }
-      if (!settings.Render.empty())
-      {
-        std::string reason;
-        if (!CanRenderOffscreen(reason))
-        {
-          throw InputError("--render '" + settings.Render + "': cannot render: " + reason);
-        }
-        if (settings.Texture.empty())
-        {
-          texture = CheckerboardTexture();
-        }
-      }
-      const TriangleSurface surface = ReadSurface(settings.Mesh);
-      const TextureConstraints constraints = ReadTextureConstraints(settings.Constraints);
-      const TriangleMatrix triangles = surface.Triangles;
-      const DiskEmbedding embedding =
-        EmbedDisk(surface.Vertices,
-                  triangles,
-                  settings.Boundary == "square" ? ConvexBoundary::Square : ConvexBoundary::Circle,
-                  "--mesh '" + settings.Mesh + "'");
-      ValidateTextureConstraints(
-        embedding, constraints.Vertices, constraints.Targets, "--constraints '" + settings.Constraints + "'");
-      const double embedSeconds = SecondsSince(start);
-
-      ReparameterizationOptions options;
-      options.Deformation.Kernel = ParseKernelOption(settings.Kernel, "--kernel");
-      options.Deformation.Tolerance = settings.Tolerance;
-      options.Deformation.MaximumIterations = settings.MaximumIterations;
-      options.Subdivide = !settings.NoSubdivision;
-      if (!settings.Quiet)
-      {
-        options.Deformation.Observer = [&err](const IterationRecord & record)
-        {
-          std::ostringstream line;
-          line << "  iteration " << std::setw(3) << record.Iteration << ": delta " << std::fixed << std::setprecision(4)
-               << record.StepLength << ", constraint residual " << std::scientific << std::setprecision(3)
-               << record.Residual;
-          ProgressLine(err, line.str());
-        };
-      }
-      const auto solveStart = Clock::now();
-      const ReparameterizationResult result =
-        ReparameterizeWithConstraints(embedding, constraints.Vertices, constraints.Targets, options);
-      const double solveSeconds = SecondsSince(solveStart);
-      const BaselineParameterization oneShot =
-        OneShotRBFReparameterization(embedding, constraints.Vertices, constraints.Targets, options.Deformation.Kernel);
-      const BaselineParameterization harmonic =
-        ConstrainedHarmonicMap(embedding, constraints.Vertices, constraints.Targets);
-      const StretchMetrics stretch = ComputeStretch(result.Vertices, result.UV, result.Triangles);
-      const StretchMetrics initialStretch =
-        ComputeStretch(surface.Vertices, embedding.UV.topRows(surface.Vertices.rows()), triangles);
-
-      StagedOutputs staged;
-      if (!settings.Texture.empty())
-      {
-        // map_Kd relative to the .mtl's folder, where viewers look for it.
-        const std::filesystem::path folder = std::filesystem::weakly_canonical(material).parent_path();
-        WriteTextureMaterial(
-          staged.Stage(material),
-          std::filesystem::weakly_canonical(settings.Texture).lexically_relative(folder).generic_string());
-      }
-      WriteTexturedOBJ(staged.Stage(settings.Output),
-                       result.Vertices,
-                       result.UV,
-                       result.Triangles,
-                       settings.Texture.empty() ? std::string() : std::filesystem::path(material).filename().string());
-      if (!settings.PNG.empty())
-      {
-        OverlayContent content;
-        content.ConstraintPositions.resize(constraints.Targets.rows(), 2);
-        for (std::size_t k = 0; k < constraints.Vertices.size(); ++k)
-        {
-          content.ConstraintPositions.row(Eigen::Index(k)) = result.UV.row(constraints.Vertices[k]);
-        }
-        content.Targets = constraints.Targets;
-        content.Frame.resize(4, 2);
-        content.Frame << 0, 0, 1, 0, 1, 1, 0, 1;
-        WriteMeshOverlayPNG(staged.Stage(settings.PNG),
-                            settings.PNG,
-                            OverlayView::FitTextureCoordinates(result.UV, 1024),
-                            result.UV,
-                            result.Triangles,
-                            content);
-      }
-      if (!settings.Render.empty())
-      {
-        TriangleSurface textured;
-        textured.Vertices = result.Vertices;
-        textured.Triangles = result.Triangles;
-        TexturedRenderingOptions rendering;
-        if (!settings.View.empty())
-        {
-          rendering.ViewDirection = Eigen::Vector3d(settings.View[0], settings.View[1], settings.View[2]);
-        }
-        RenderTexturedSurfaceToPNG(textured, result.UV, texture, rendering, staged.Stage(settings.Render));
-      }
-      nlohmann::json report;
-      report["command"] = "texmap";
-      report["version"] = VersionString();
-      report["mesh"] = settings.Mesh;
-      report["constraints"] = settings.Constraints;
-      report["vertices"] = surface.Vertices.rows();
-      report["triangles"] = triangles.rows();
-      report["boundary_loops"] = embedding.Loops.size();
-      report["constraint_count"] = constraints.Vertices.size();
-      report["kernel"] = options.Deformation.Kernel.Describe();
-      report["tolerance"] = settings.Tolerance;
-      report["converged"] = result.Converged;
-      report["stop_reason"] = result.StopReason;
-      report["flipped_triangles"] = result.FlippedTriangles;
-      report["max_constraint_residual"] = result.Residual;
-      report["stretch_l2"] = stretch.L2;
-      report["stretch_linf"] = stretch.LInfinity;
-      report["initial_stretch_l2"] = initialStretch.L2;
-      report["added_vertices"] = result.AddedVertices;
-      report["subdivision_rounds"] = result.SubdivisionRounds;
-      report["rerouted_pairs"] = result.ReroutedPairs;
-      report["anchored_boundary_vertices"] = result.AnchoredBoundaryVertices;
-      report["iterations"] = result.Iterations.size();
-      report["iteration_records"] = IterationRecordsJSON(result.Iterations, "residual");
-      report["baselines"] = {
-        { "one_shot_rbf",
-          { { "flipped_triangles", oneShot.FlippedTriangles }, { "max_constraint_residual", oneShot.Residual } } },
-        { "constrained_harmonic",
-          { { "flipped_triangles", harmonic.FlippedTriangles }, { "max_constraint_residual", harmonic.Residual } } }
-      };
-      report["seconds"] = { { "embedding", embedSeconds },
-                            { "solve", solveSeconds },
-                            { "total", SecondsSince(start) } };
-      if (!settings.Report.empty())
-      {
-        WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
-      }
-      staged.Commit();
-      out << "foldfree texmap: " << surface.Vertices.rows() << " vertices, " << triangles.rows() << " triangles, "
-          << embedding.Loops.size() << " boundary loop(s), " << constraints.Vertices.size() << " constraints\n"
-          << (result.Converged ? "converged" : "NOT converged") << " after " << result.Iterations.size()
-          << " iterations; max constraint residual " << std::setprecision(3) << result.Residual
-          << ", flipped triangles " << result.FlippedTriangles << ", added vertices " << result.AddedVertices
-          << ", stretch L2 " << stretch.L2 << " Linf " << stretch.LInfinity << "\n"
-          << "baselines: one-shot RBF flips " << oneShot.FlippedTriangles << ", constrained harmonic flips "
-          << harmonic.FlippedTriangles << "\n";
-      PrintWrittenFiles(out,
-                        { { "textured mesh", settings.Output },
-                          { "material", settings.Texture.empty() ? std::string() : material },
-                          { "picture", settings.PNG },
-                          { "textured render", settings.Render },
-                          { "report", settings.Report } });
-      if (!result.Converged)
-      {
-        err << "foldfree texmap: the constraints were not all reached (largest residual " << result.Residual
-            << "); the outputs are written and have " << result.FlippedTriangles << " flipped triangles\n";
-        return ExitFailure;
-      }
-      return ExitSuccess;
-    },
-    settings.Constraints,
-    settings.Constraints);
+    "texmap", err, [&]() -> int { return RunTexMap(settings, out, err); }, settings.Constraints, settings.Constraints);
 }
 
 } // namespace foldfree

@@ -3,6 +3,7 @@
 #include "ffLandmarkPairTable.h"
 
 #include "ffCommandRun.h"
+#include "ffReportSchemaTesting.h"
 #include "ffTestingHelpers.h"
 
 #include <gtest/gtest.h>
@@ -33,17 +34,23 @@ TEST(DemoCommand, BundledDataConvergesWithoutFoldingWhereTheOneShotSplineFolds)
 
   std::ifstream file(report);
   const nlohmann::json json = nlohmann::json::parse(file);
-  EXPECT_TRUE(json.at("converged").get<bool>());
+  FOLDFREE_EXPECT_REPORT_VALID(report);
+  EXPECT_EQ(json.at("command"), "demo");
+  EXPECT_TRUE(json.at("solve").at("converged").get<bool>());
   EXPECT_EQ(json.at("samples").get<int>(), 25 * 25 * 25);
-  EXPECT_EQ(json.at("landmark_pairs").get<int>(), 14);
-  EXPECT_LT(json.at("residual").get<double>(), json.at("tolerance").get<double>());
-  EXPECT_GT(json.at("min_det_j").get<double>(), 0.0);
-  EXPECT_EQ(json.at("folded_samples").get<int>(), 0);
-  EXPECT_GE(json.at("rerouted_pairs").get<int>(), 1);
-  EXPECT_EQ(json.at("iterations").size(), json.at("iterations").back().at("iteration").get<std::size_t>());
+  EXPECT_EQ(json.at("constraints").at("count").get<int>(), 14);
+  EXPECT_LT(json.at("constraints").at("max_residual").get<double>(), json.at("solve").at("tolerance").get<double>());
+  EXPECT_EQ(json.at("quality").at("element"), "grid_point");
+  EXPECT_EQ(json.at("quality").at("elements").get<int>(), 25 * 25 * 25);
+  EXPECT_GT(json.at("quality").at("min_det_j").get<double>(), 0.0);
+  EXPECT_EQ(json.at("quality").at("folded").get<int>(), 0);
+  EXPECT_GE(json.at("solve").at("rerouted_pairs").get<int>(), 1);
+  const nlohmann::json & iterations = json.at("solve").at("iterations");
+  EXPECT_EQ(iterations.size(), iterations.back().at("iteration").get<std::size_t>());
+  EXPECT_EQ(iterations.size(), json.at("solve").at("iteration_count").get<std::size_t>());
   // The bundled set swaps two landmarks: the one-shot biharmonic spline folds, as DESIGN.md measured for ITK.
-  EXPECT_GT(json.at("one_shot").at("folded_samples").get<int>(), 0);
-  EXPECT_LT(json.at("one_shot").at("min_det_j").get<double>(), 0.0);
+  EXPECT_GT(json.at("baselines").at("one_shot").at("folded").get<int>(), 0);
+  EXPECT_LT(json.at("baselines").at("one_shot").at("min_det_j").get<double>(), 0.0);
 }
 
 TEST(DemoCommand, RunsTwoDimensionalLandmarkFilesWithEveryKernel)
@@ -190,7 +197,8 @@ TEST(DemoCommand, ReportsTargetsNotReachedWithoutRerouting)
   EXPECT_NE(run.Out.find("NOT converged"), std::string::npos) << run.Out;
   std::ifstream file(report);
   const nlohmann::json json = nlohmann::json::parse(file);
-  EXPECT_FALSE(json.at("converged").get<bool>());
-  EXPECT_GT(json.at("residual").get<double>(), 1.0);
-  EXPECT_GT(json.at("min_det_j").get<double>(), 0.0);
+  FOLDFREE_EXPECT_REPORT_VALID(report);
+  EXPECT_FALSE(json.at("solve").at("converged").get<bool>());
+  EXPECT_GT(json.at("constraints").at("max_residual").get<double>(), 1.0);
+  EXPECT_GT(json.at("quality").at("min_det_j").get<double>(), 0.0);
 }

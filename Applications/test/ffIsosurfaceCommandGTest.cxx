@@ -5,6 +5,7 @@
 #include "ffWarpCommand.h"
 
 #include "ffCommandRun.h"
+#include "ffReportSchemaTesting.h"
 #include "ffSurfaceIO.h"
 #include "ffSurfaceRendering.h"
 #include "ffTestImages.h"
@@ -113,6 +114,10 @@ TEST_F(IsosurfaceCommand, LabelTopologyIsReported)
     { "--image", m_Labels, "--label", "2", "--output", Path("balls.vtp"), "--report", Path("balls.json") });
   ASSERT_EQ(run.Code, 0) << run.Err;
   nlohmann::json report = ReadJSON(Path("balls.json"));
+  FOLDFREE_EXPECT_REPORT_VALID(Path("balls.json"));
+  EXPECT_EQ(report["command"], "isosurface");
+  EXPECT_EQ(report["inputs"]["image"], m_Labels);
+  EXPECT_EQ(report["outputs"]["surface"], Path("balls.vtp"));
   EXPECT_EQ(report["components"].get<int>(), 2);
   EXPECT_EQ(report["euler_characteristic"].get<int>(), 4);
   EXPECT_EQ(report["non_manifold_edges"].get<int>(), 0);
@@ -157,6 +162,9 @@ TEST_F(IsosurfaceCommand, ThresholdAndColouring)
                                          Path("ball.json") });
   ASSERT_EQ(run.Code, 0) << run.Err;
   const nlohmann::json report = ReadJSON(Path("ball.json"));
+  FOLDFREE_EXPECT_REPORT_VALID(Path("ball.json"));
+  EXPECT_EQ(report["inputs"]["color_by"], linear);
+  EXPECT_EQ(report["color_by"]["image"], linear);
   EXPECT_EQ(report["components"].get<int>(), 1);
   EXPECT_EQ(report["euler_characteristic"].get<int>(), 2);
   EXPECT_NEAR(report["enclosed_volume"].get<double>(), 4.0 / 3.0 * M_PI * 1000.0, 0.02 * 4.0 / 3.0 * M_PI * 1000.0);

@@ -8,6 +8,7 @@
 #include "ffFoldoverFreeDeformation.h"
 #include "ffLandmarkPairTable.h"
 #include "ffMeshSmoothing.h"
+#include "ffReportSchemaTesting.h"
 #include "ffSurfaceIO.h"
 #include "ffTestingHelpers.h"
 
@@ -145,6 +146,9 @@ TEST_F(MeshProcessingCommands, PartitionWritesLabelsPerFace)
   EXPECT_TRUE(labels.count(1)) << "a stretch region";
   EXPECT_TRUE(labels.count(-1)) << "a compression region";
   const nlohmann::json json = ReadJSON(report);
+  FOLDFREE_EXPECT_REPORT_VALID(report.string());
+  EXPECT_EQ(json["inputs"]["before"], s_Before);
+  EXPECT_EQ(json["outputs"]["labelled_mesh"], output.string());
   EXPECT_EQ(json["triangles"], faces);
   EXPECT_GE(json["regions"].get<int>(), 2);
   EXPECT_EQ(json["boundary_loops"], 0);
@@ -196,7 +200,7 @@ TEST_F(MeshProcessingCommands, SmoothImprovesAJitteredHandTangentiallyMoreThanCu
     EXPECT_EQ(smoothed.Triangles, jittered.Triangles);
     reports[m] = ReadJSON(report);
     for (const char * key :
-         { "quality_before", "quality_after", "volume_change", "mean_normal_movement", "iterations", "seconds" })
+         { "quality_before", "quality_after", "volume_change", "mean_normal_movement", "iteration_count", "seconds" })
     {
       EXPECT_TRUE(reports[m].contains(key)) << methods[m] << ": " << key;
     }
@@ -204,6 +208,8 @@ TEST_F(MeshProcessingCommands, SmoothImprovesAJitteredHandTangentiallyMoreThanCu
     {
       EXPECT_TRUE(reports[m]["quality_after"].contains(key)) << methods[m] << ": " << key;
     }
+    FOLDFREE_EXPECT_REPORT_VALID(report.string());
+    EXPECT_GT(reports[m]["iteration_count"].get<int>(), 0) << methods[m];
     // The report's quality is that of the written mesh.
     EXPECT_NEAR(reports[m]["quality_after"]["min_angle_degrees"].get<double>(),
                 foldfree::ComputeTriangleQuality(smoothed.Vertices, smoothed.Triangles).MinimumAngle,
@@ -250,6 +256,7 @@ TEST_F(MeshProcessingCommands, SkinSlideWritesTheMeshAndTheReport)
     {
       EXPECT_TRUE(json.contains(key)) << method << ": " << key;
     }
+    FOLDFREE_EXPECT_REPORT_VALID(report.string());
     for (const char * step : { "partition", "smoothing", "detail", "total" })
     {
       EXPECT_TRUE(json["seconds"].contains(step)) << method << ": " << step;
@@ -311,9 +318,15 @@ TEST_F(MeshProcessingCommands, LandmarksMakeMdWithTheFoldoverFreeMap)
   EXPECT_LT((written.Vertices - expected.Vertices).cwiseAbs().maxCoeff(), 1e-6);
   const nlohmann::json json = ReadJSON(report);
   ASSERT_TRUE(json.contains("deformation"));
+  FOLDFREE_EXPECT_REPORT_VALID(report.string());
   EXPECT_EQ(json["deformation"]["landmarks"].get<int>(), 24);
-  EXPECT_LT(json["deformation"]["max_landmark_residual"].get<double>(), 1e-6);
-  EXPECT_GT(json["deformation"]["min_det_j_at_vertices"].get<double>(), 0.0);
+  EXPECT_GT(json["deformation"]["iteration_count"].get<int>(), 0);
+  EXPECT_LT(json["deformation"]["max_residual"].get<double>(), 1e-6);
+  EXPECT_GT(json["deformation"]["min_det_j_vertices"].get<double>(), 0.0);
+  EXPECT_EQ(json["deformation"]["landmark_file"], landmarks);
+  EXPECT_EQ(json["inputs"]["landmarks"], landmarks);
+  EXPECT_TRUE(json["inputs"]["after"].is_null());
+  EXPECT_EQ(json["outputs"]["after"], md.string());
   EXPECT_GT(json["stretch_faces"].get<int>(), 0);
   EXPECT_GT(json["compression_faces"].get<int>(), 0);
 

@@ -5,6 +5,7 @@
 
 #include "ffCommandRun.h"
 #include "ffLandmarkPairTable.h"
+#include "ffReportSchemaTesting.h"
 #include "ffSurfaceChecks.h"
 #include "ffSurfaceIO.h"
 #include "ffTestingHelpers.h"
@@ -230,13 +231,19 @@ TEST_F(TetWarpFemur, BentByLandmarksWithoutInvertingATetrahedron)
   std::cout << run.Out;
 
   const nlohmann::json json = ReadJSON(report);
-  EXPECT_EQ(json["inverted_tets"].get<long>(), 0);
-  EXPECT_TRUE(json["converged"].get<bool>());
-  EXPECT_GT(json["iterations"].get<int>(), 0);
-  EXPECT_LT(json["max_landmark_residual"].get<double>(), json["tolerance"].get<double>());
+  FOLDFREE_EXPECT_REPORT_VALID(report.string());
+  EXPECT_EQ(json["quality"]["folded"].get<long>(), 0);
+  EXPECT_EQ(json["quality"]["element"], "tetrahedron");
+  EXPECT_EQ(json["quality"]["elements"].get<long>(), json["mesh"]["tetrahedra"].get<long>());
+  EXPECT_EQ(json["solve"]["unit"], "model");
+  EXPECT_TRUE(json["solve"]["converged"].get<bool>());
+  EXPECT_GT(json["solve"]["iteration_count"].get<int>(), 0);
+  EXPECT_EQ(json["solve"]["iterations"].size(), json["solve"]["iteration_count"].get<std::size_t>());
+  EXPECT_LT(json["constraints"]["max_residual"].get<double>(), json["solve"]["tolerance"].get<double>());
   EXPECT_GT(json["min_volume_ratio"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(json["quality"]["min_det_j"].get<double>(), json["min_volume_ratio"].get<double>());
   EXPECT_EQ(json["boundary_self_intersecting_pairs"].get<long>(), 0);
-  EXPECT_FALSE(json["one_shot"].is_null());
+  EXPECT_FALSE(json["baselines"]["one_shot"].is_null());
   EXPECT_NE(json["tetgen"]["switches"].get<std::string>().find('q'), std::string::npos);
 
   // Independently of the report: the written meshes.
@@ -258,7 +265,7 @@ TEST_F(TetWarpFemur, BentByLandmarksWithoutInvertingATetrahedron)
     Eigen::Index nearest = 0;
     const double distance = (before.Vertices.rowwise() - table.Fixed.row(k)).rowwise().norm().minCoeff(&nearest);
     ASSERT_LT(distance, 1e-9) << "landmark " << k << " is a surface vertex, so TetGen kept it";
-    EXPECT_LT((after.Vertices.row(nearest) - table.Moving.row(k)).norm(), json["tolerance"].get<double>());
+    EXPECT_LT((after.Vertices.row(nearest) - table.Moving.row(k)).norm(), json["solve"]["tolerance"].get<double>());
   }
   // The deformed boundary: closed, and it does not cut through itself.
   const foldfree::TriangleSurface boundary = foldfree::ReadSurface(surfaces.string());
@@ -269,8 +276,8 @@ TEST_F(TetWarpFemur, BentByLandmarksWithoutInvertingATetrahedron)
   // Reported as measured.
   std::cout << "femur: " << before.Vertices.rows() << " vertices, " << before.Tetrahedra.rows()
             << " tetrahedra, TetGen " << json["tetgen"]["seconds"] << " s, deform " << json["seconds"]["deform"]
-            << " s, " << json["iterations"] << " iterations, one-shot inverted " << json["one_shot"]["inverted_tets"]
-            << "\n";
+            << " s, " << json["solve"]["iteration_count"] << " iterations, one-shot inverted "
+            << json["baselines"]["one_shot"]["quality"]["folded"] << "\n";
 }
 
 TEST_F(TetWarpFemur, ReadsItsOwnTetrahedralizationAndRASFiles)
@@ -353,9 +360,12 @@ TEST(TetWarpLabelImage, AALPrecentralRegionTetrahedralizedAndPushed)
                                       "--quiet" });
   ASSERT_EQ(run.Code, 0) << run.Err << run.Out;
   const nlohmann::json json = ReadJSON(report);
-  EXPECT_EQ(json["inverted_tets"].get<long>(), 0);
+  FOLDFREE_EXPECT_REPORT_VALID(report.string());
+  EXPECT_EQ(json["quality"]["folded"].get<long>(), 0);
+  EXPECT_EQ(json["solve"]["unit"], "mm") << "a label image is in mm";
   EXPECT_GT(json["mesh"]["tetrahedra"].get<long>(), 1000);
-  EXPECT_LT(json["max_landmark_residual"].get<double>(), json["tolerance"].get<double>());
+  EXPECT_LT(json["constraints"]["max_residual"].get<double>(), json["solve"]["tolerance"].get<double>());
+  EXPECT_EQ(json["inputs"]["label_image"], atlas);
   // The region lies where the atlas puts it, in LPS: x > 0 (left), within the brain.
   const foldfree::TetrahedralMesh mesh = foldfree::ReadTetrahedralMesh(output.string());
   EXPECT_GT(mesh.Vertices.col(0).mean(), 10.0);
@@ -543,8 +553,11 @@ TEST_F(TetWarpLandmarkFiles, FixedAndMovingLandmarksMapAsThePairColumnsDo)
   // Same landmarks, same direction (a swap would move (6, 5.5, 5) back to (5, 5, 5) instead).
   EXPECT_LE(LargestVertexDifference("pairs.vtu", "files.vtu"), 1e-12);
   const nlohmann::json report = ReadJSON(m_Directory / "report.json");
-  EXPECT_EQ(report["input"]["landmarks"], nlohmann::json({ Path("fixed.csv"), Path("moving.csv") })) << report.dump();
-  EXPECT_EQ(report["landmarks"], 5);
+  EXPECT_EQ(report["inputs"]["landmarks"], nlohmann::json({ Path("fixed.csv"), Path("moving.csv") })) << report.dump();
+  EXPECT_EQ(report["constraints"]["count"], 5);
+  EXPECT_EQ(report["constraints"]["residuals"].size(), 5u);
+  EXPECT_TRUE(report["baselines"].is_null()) << "the one-shot baseline runs only when asked";
+  FOLDFREE_EXPECT_REPORT_VALID((m_Directory / "report.json").string());
 }
 
 // The spellings before 0.2 still work for one release, each with one line on stderr naming its replacement.

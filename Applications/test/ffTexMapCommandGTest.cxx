@@ -6,6 +6,7 @@
 
 #include "ffCommandRun.h"
 #include "ffPictureTesting.h"
+#include "ffReportSchemaTesting.h"
 #include "ffDiskEmbedding.h"
 #include "ffSurfaceIO.h"
 #include "ffSurfaceRendering.h"
@@ -160,12 +161,19 @@ TEST_F(TexMapCommand, HeadWithThreeBoundaryLoopsEndToEnd)
   ASSERT_FALSE(texture.empty()) << "Debian package insighttoolkit5-examples";
   std::string reason;
   const bool render = foldfree::CanRenderOffscreen(reason);
-  std::vector<std::string> args{ "--mesh",        m_Mesh,
-                                 "--constraints", (m_Folder / "c.csv").string(),
-                                 "--output",      (m_Folder / "head.obj").string(),
-                                 "--texture",     texture,
-                                 "--png",         (m_Folder / "uv.png").string(),
-                                 "--report",      (m_Folder / "report.json").string(),
+  std::vector<std::string> args{ "--mesh",
+                                 m_Mesh,
+                                 "--constraints",
+                                 (m_Folder / "c.csv").string(),
+                                 "--output",
+                                 (m_Folder / "head.obj").string(),
+                                 "--texture",
+                                 texture,
+                                 "--png",
+                                 (m_Folder / "uv.png").string(),
+                                 "--report",
+                                 (m_Folder / "report.json").string(),
+                                 "--compare-baselines",
                                  "--quiet" };
   if (render)
   {
@@ -177,20 +185,19 @@ TEST_F(TexMapCommand, HeadWithThreeBoundaryLoopsEndToEnd)
 
   std::ifstream reportFile(m_Folder / "report.json");
   const nlohmann::json report = nlohmann::json::parse(reportFile);
-  for (const char * key : { "flipped_triangles",
-                            "max_constraint_residual",
-                            "stretch_l2",
-                            "stretch_linf",
-                            "added_vertices",
-                            "iterations",
-                            "baselines",
-                            "seconds" })
+  FOLDFREE_EXPECT_REPORT_VALID((m_Folder / "report.json").string());
+  for (const char * key :
+       { "solve", "constraints", "quality", "stretch_l2", "stretch_linf", "added_vertices", "baselines", "seconds" })
   {
     EXPECT_TRUE(report.contains(key)) << key;
   }
   EXPECT_EQ(report["boundary_loops"], 3);
-  EXPECT_EQ(report["flipped_triangles"], 0);
-  EXPECT_TRUE(report["converged"].get<bool>());
+  EXPECT_EQ(report["quality"]["folded"], 0);
+  EXPECT_EQ(report["quality"]["element"], "triangle");
+  EXPECT_GT(report["quality"]["min_det_j"].get<double>(), 0.0);
+  EXPECT_EQ(report["solve"]["unit"], "uv");
+  EXPECT_TRUE(report["solve"]["converged"].get<bool>());
+  EXPECT_EQ(report["constraints"]["count"].get<std::size_t>(), vertices.size());
   EXPECT_GT(report["baselines"]["one_shot_rbf"]["flipped_triangles"].get<int>(), 0) << "the baseline folds";
   EXPECT_GE(report["stretch_l2"].get<double>(), 1.0);
 
@@ -219,7 +226,8 @@ TEST_F(TexMapCommand, HeadWithThreeBoundaryLoopsEndToEnd)
     residual = std::max(residual, (obj.VT[std::size_t(vertices[k])] - targets[k]).norm());
   }
   EXPECT_LT(residual, 1e-4);
-  EXPECT_NEAR(report["max_constraint_residual"].get<double>(), residual, 1e-12);
+  EXPECT_NEAR(report["constraints"]["max_residual"].get<double>(), residual, 1e-12);
+  EXPECT_EQ(report["quality"]["elements"].get<std::size_t>(), obj.F.size());
 
   // The material refers to the texture from the .mtl's folder.
   EXPECT_EQ(obj.MaterialLibrary, "head.mtl");
@@ -269,9 +277,16 @@ TEST_F(TexMapCommand, ExistingOutputsAreNotOverwrittenWithoutForce)
   std::getline(kept, content);
   EXPECT_EQ(content, "mine");
   std::vector<std::string> forced = args;
-  forced.push_back("--force");
+  forced.insert(forced.end(), { "--force", "--report", (m_Folder / "plain.json").string() });
   run = RunTexMap(forced);
   EXPECT_EQ(run.Code, 0) << run.Err;
+  // Without --compare-baselines the production path computes the method only.
+  EXPECT_EQ(run.Out.find("baselines"), std::string::npos) << run.Out;
+  std::ifstream plainFile(m_Folder / "plain.json");
+  const nlohmann::json plain = nlohmann::json::parse(plainFile);
+  EXPECT_FALSE(plain.contains("baselines")) << plain.dump();
+  EXPECT_EQ(plain["constraints"]["count"], 4);
+  FOLDFREE_EXPECT_REPORT_VALID((m_Folder / "plain.json").string());
   EXPECT_GE(ReadOBJ(output).V.size(), std::size_t(m_Surface.Vertices.rows())) << "overwritten with --force";
 }
 
@@ -359,6 +374,7 @@ TEST(TexMapCommandHelp, ExplainsEveryOption)
                                "--tolerance",
                                "--max-iterations",
                                "--no-subdivision",
+                               "--compare-baselines",
                                "--force",
                                "--quiet",
                                "vertex,u,v" })

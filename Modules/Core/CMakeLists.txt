@@ -13,6 +13,7 @@ add_library(FoldFreeCore
   src/ffLandmarkFileIO.cxx
   src/ffCompositeMapJSON.cxx
   src/ffDigitalDiffeomorphism.cxx
+  src/ffLandmarkGridDemo.cxx
   src/ffCoreInstantiation2D.cxx
   src/ffCoreInstantiation3D.cxx)
 add_library(FoldFree::Core ALIAS FoldFreeCore)

@@ -8,7 +8,8 @@ add_library(FoldFreeMeshProcessing
   src/ffLaplacianDetailTransfer.cxx
   src/ffPatchResampling.cxx
   src/ffPatchDetailTransfer.cxx
-  src/ffSkinSliding.cxx)
+  src/ffSkinSliding.cxx
+  src/ffMeshPairProcessing.cxx)
 add_library(FoldFree::MeshProcessing ALIAS FoldFreeMeshProcessing)
 target_include_directories(FoldFreeMeshProcessing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeMeshProcessing

@@ -6,7 +6,8 @@ add_library(FoldFreeParameterization
   src/ffLongestEdgeBisection.cxx
   src/ffStretchMetrics.cxx
   src/ffConstrainedReparameterization.cxx
-  src/ffTextureFiles.cxx)
+  src/ffTextureFiles.cxx
+  src/ffConstrainedTextureMap.cxx)
 add_library(FoldFree::Parameterization ALIAS FoldFreeParameterization)
 target_include_directories(FoldFreeParameterization PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeParameterization PUBLIC FoldFree::Core PRIVATE SuiteSparse::CHOLMOD)

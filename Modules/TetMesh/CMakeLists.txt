@@ -4,7 +4,8 @@ add_library(FoldFreeTetMesh
   src/ffTetrahedralMesh.cxx
   src/ffTetrahedralize.cxx
   src/ffTetrahedralMeshIO.cxx
-  src/ffTetrahedralMeshDeformation.cxx)
+  src/ffTetrahedralMeshDeformation.cxx
+  src/ffTetrahedralMeshWarp.cxx)
 add_library(FoldFree::TetMesh ALIAS FoldFreeTetMesh)
 target_include_directories(FoldFreeTetMesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeTetMesh

@@ -14,7 +14,10 @@ add_library(FoldFreeVisualization
   src/ffVolumeSurface.cxx
   src/ffSurfaceRendering.cxx
   src/ffTexturedSurfaceRendering.cxx
-  src/ffSliceImage.cxx)
+  src/ffSliceImage.cxx
+  src/ffMeshOverlayPNG.cxx
+  src/ffFaceValuePictures.cxx
+  src/ffIsosurfaceAnalysis.cxx)
 add_library(FoldFree::Visualization ALIAS FoldFreeVisualization)
 target_include_directories(FoldFreeVisualization PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeVisualization

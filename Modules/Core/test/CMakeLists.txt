@@ -15,4 +15,5 @@ foldfree_add_gtest_driver(Core
     ffLandmarkFileIOGTest.cxx
     ffCompositeMapJSONGTest.cxx
     ffReportJSONGTest.cxx
+    ffLandmarkGridDemoGTest.cxx
   LIBRARIES FoldFree::Core ZLIB::ZLIB)

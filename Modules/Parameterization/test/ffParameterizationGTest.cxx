@@ -1,6 +1,7 @@
 // Constrained texture mapping (thesis Ch. 3): stretch against hand-computed values, the embedding's guarantees, the
 // swap case of Fig. 3-3, and real CGAL meshes where a one-shot TPS folds and this project does not.
 #include "ffConstrainedReparameterization.h"
+#include "ffConstrainedTextureMap.h"
 #include "ffLongestEdgeBisection.h"
 #include "ffStretchMetrics.h"
 #include "ffTextureFiles.h"
@@ -239,6 +240,59 @@ TEST(ConstrainedReparameterization, SwapOfFig3_3ConvergesWithSubdivisionAndRotat
 
 namespace
 {
+// The library form of `foldfree texmap`: the method alone by default, the baselines only when asked for.
+TEST(ConstrainedTextureMap, ComputesTheMapAndTheBaselinesOnlyWhenAsked)
+{
+  PointMatrix<3> vertices;
+  TriangleMatrix triangles;
+  GridMesh(
+    24,
+    [](double u, double v) { return Eigen::RowVector3d(u, v, 0.2 * std::sin(4 * u) * std::sin(3 * v)); },
+    vertices,
+    triangles);
+  const DiskEmbedding embedding = EmbedDisk(vertices, triangles, ConvexBoundary::Circle, "grid");
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> cell(4, 20);
+  std::uniform_real_distribution<double> push(-0.1, 0.1);
+  std::vector<int> constraints;
+  PointMatrix<2> targets(12, 2);
+  while (constraints.size() < 12)
+  {
+    const int v = cell(random) * 25 + cell(random);
+    if (std::find(constraints.begin(), constraints.end(), v) == constraints.end())
+    {
+      targets.row(Eigen::Index(constraints.size())) =
+        embedding.UV.row(v) + Eigen::RowVector2d(push(random), push(random));
+      constraints.push_back(v);
+    }
+  }
+  TextureMapSettings settings;
+  const TextureMapResult plain = ComputeConstrainedTextureMap(vertices, triangles, constraints, targets, settings);
+  EXPECT_TRUE(plain.Solve.Converged) << plain.Solve.StopReason;
+  EXPECT_EQ(plain.Solve.Unit, "uv");
+  ASSERT_EQ(plain.Constraints.Residuals.size(), constraints.size());
+  EXPECT_LT(*std::max_element(plain.Constraints.Residuals.begin(), plain.Constraints.Residuals.end()), 1e-4);
+  EXPECT_EQ(plain.Quality.Folded, 0u);
+  EXPECT_EQ(plain.Quality.Elements, std::size_t(plain.Map.Triangles.rows()));
+  EXPECT_GT(plain.Quality.MinimumDeterminant, 0.0);
+  EXPECT_LE(plain.Quality.MinimumDeterminant, 1.0);
+  EXPECT_GE(plain.Quality.MaximumDeterminant, 1.0);
+  EXPECT_FALSE(plain.OneShot) << "the production path runs no baseline";
+  EXPECT_FALSE(plain.ToJSON().contains("baselines"));
+  EXPECT_EQ(plain.ToJSON()["boundary_loops"], 1);
+
+  settings.CompareBaselines = true;
+  const TextureMapResult compared = ComputeConstrainedTextureMap(vertices, triangles, constraints, targets, settings);
+  ASSERT_TRUE(compared.OneShot && compared.Harmonic);
+  EXPECT_GT(compared.OneShot->FlippedTriangles, 0) << "the baseline folds here";
+  EXPECT_GT(compared.ToJSON()["baselines"]["one_shot_rbf"]["flipped_triangles"].get<int>(), 0);
+  EXPECT_EQ(compared.Map.UV, plain.Map.UV) << "the baselines do not change the map";
+
+  settings.MeshContext = "--mesh 'grid.off'";
+  EXPECT_THROW(ComputeConstrainedTextureMap(vertices, triangles, { 0, 0 }, PointMatrix<2>::Zero(2, 2), settings),
+               std::exception);
+}
+
 TEST(ConstrainedReparameterization, ScatteredConstraintsThatFoldAOneShotTPS)
 {
   PointMatrix<3> vertices;

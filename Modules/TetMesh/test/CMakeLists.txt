@@ -8,6 +8,7 @@ foldfree_add_gtest_driver(TetMesh
     ffTetrahedralizeGTest.cxx
     ffTetrahedralMeshIOGTest.cxx
     ffTetrahedralMeshDeformationGTest.cxx
+    ffTetrahedralMeshWarpGTest.cxx
   LIBRARIES FoldFree::TetMesh)
 foldfree_add_gtest_driver(TetMesh NAME ITK
   SOURCES itkFoldoverFreeLandmarkWarpMeshFilterGTest.cxx

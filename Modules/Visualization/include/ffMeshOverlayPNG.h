@@ -1,7 +1,8 @@
 #pragma once
 
 // A planar triangle mesh drawn over a picture: what `texmap --png`, `deform2d --png` and `magnify --png` write.
-#include "ffTriangleMeshTopology.h"
+#include "ffPointMatrix.h"
+#include "ffTriangleSurface.h"
 
 #include <string>
 #include <vector>
@@ -36,6 +37,15 @@ struct OverlayContent
   PointMatrix<2> Frame;
 };
 
+/** The picture WriteMeshOverlayPNG writes, as view.Width * view.Height RGB triples row by row from the top. Throws
+ * InputError naming `finalPath` for a picture without pixels or a background of another size. */
+std::vector<unsigned char>
+RasterizeMeshOverlay(const std::string & finalPath,
+                     const OverlayView & view,
+                     const PointMatrix<2> & positions,
+                     const CellMatrix<3> & triangles,
+                     const OverlayContent & content);
+
 /** Writes a PNG (to `stagedPath`; `finalPath` names it in errors) of the triangle edges of `positions`/`triangles`
  * (grey; triangles with non-positive signed area in red) over `content`. Throws InputError naming `finalPath`. */
 void
@@ -43,7 +53,7 @@ WriteMeshOverlayPNG(const std::string & stagedPath,
                     const std::string & finalPath,
                     const OverlayView & view,
                     const PointMatrix<2> & positions,
-                    const TriangleMatrix & triangles,
+                    const CellMatrix<3> & triangles,
                     const OverlayContent & content);
 
 } // namespace foldfree
