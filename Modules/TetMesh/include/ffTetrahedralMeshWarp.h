@@ -77,7 +77,8 @@ TetrahedronVolumeQuality(const Eigen::VectorXd & volumeRatios);
 /** Settings of WarpTetrahedralMesh. */
 struct TetrahedralMeshWarpSettings
 {
-  /** Kernel, safety factor, iteration limit, rerouting, observer; a Tolerance <= 0 means 1e-3 of the mean edge. */
+  /** Kernel, safety factor, iteration limit, rerouting, observer; set Tolerance to 0 for 1e-3 of the mean edge length
+   * (FoldoverFreeDeformationOptions' own default is absolute). */
   FoldoverFreeDeformationOptions Deformation;
   /** Unit of the mesh coordinates for the report: "mm" (a label image) or "model" (mesh files). */
   std::string Unit{ "model" };

@@ -20,10 +20,12 @@ TEST(TetrahedralMeshWarp, MovesABoxOntoLandmarksWithoutFoldingAndReportsIt)
     TetrahedralizeClosedSurfaces({ MakeBox(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(40.0)) }, meshing, "box");
   ASSERT_TRUE(input.Tetrahedralized);
   EXPECT_TRUE(input.TetGenJSON().contains("switches"));
-  PointMatrix<3> fixed(2, 3), moving(2, 3);
-  fixed << 10, 20, 20, 30, 20, 20;
-  moving << 14, 20, 20, 26, 20, 20;
+  // Two points move towards each other along x, three hold: the box is squeezed.
+  PointMatrix<3> fixed(5, 3), moving(5, 3);
+  fixed << 10, 20, 20, 30, 20, 20, 20, 10, 20, 20, 30, 20, 20, 20, 10;
+  moving << 14, 20, 20, 26, 20, 20, 20, 10, 20, 20, 30, 20, 20, 20, 10;
   TetrahedralMeshWarpSettings settings;
+  settings.Deformation.Tolerance = 0.0; // the mesh's own scale
   settings.CompareOneShot = true;
   double lastProgress = -1.0;
   settings.Progress = [&lastProgress](double fraction) { lastProgress = fraction; };
@@ -31,7 +33,7 @@ TEST(TetrahedralMeshWarp, MovesABoxOntoLandmarksWithoutFoldingAndReportsIt)
   EXPECT_TRUE(result.Solve.Converged) << result.Solve.StopReason;
   EXPECT_DOUBLE_EQ(lastProgress, 1.0);
   EXPECT_NEAR(result.Solve.Tolerance, 1e-3 * MeanEdgeLength(input.Mesh), 1e-15) << "the default tolerance";
-  ASSERT_EQ(result.Constraints.Residuals.size(), 2u);
+  ASSERT_EQ(result.Constraints.Residuals.size(), 5u);
   EXPECT_LT(result.Constraints.Residuals[0], result.Solve.Tolerance);
   EXPECT_EQ(result.Quality.Folded, 0u);
   EXPECT_EQ(result.Quality.Elements, std::size_t(input.Mesh.Tetrahedra.rows()));
@@ -42,7 +44,7 @@ TEST(TetrahedralMeshWarp, MovesABoxOntoLandmarksWithoutFoldingAndReportsIt)
   const nlohmann::json json = result.ToJSON();
   EXPECT_EQ(json["quality"]["element"], "tetrahedron");
   EXPECT_EQ(json["solve"]["unit"], "model");
-  EXPECT_EQ(json["constraints"]["count"], 2);
+  EXPECT_EQ(json["constraints"]["count"], 5);
   EXPECT_EQ(json["mesh"]["tetrahedra"], input.Mesh.Tetrahedra.rows());
   EXPECT_TRUE(json["baselines"]["one_shot"]["quality"].contains("folded"));
 }
