@@ -556,7 +556,7 @@ TEST_F(TetWarpLandmarkFiles, FixedAndMovingLandmarksMapAsThePairColumnsDo)
   EXPECT_EQ(report["inputs"]["landmarks"], nlohmann::json({ Path("fixed.csv"), Path("moving.csv") })) << report.dump();
   EXPECT_EQ(report["constraints"]["count"], 5);
   EXPECT_EQ(report["constraints"]["residuals"].size(), 5u);
-  EXPECT_TRUE(report["baselines"].is_null()) << "the one-shot baseline runs only when asked";
+  EXPECT_FALSE(report.contains("baselines")) << "the one-shot baseline runs only when asked";
   FOLDFREE_EXPECT_REPORT_VALID((m_Directory / "report.json").string());
 }
 
