@@ -1,9 +1,7 @@
 #pragma once
 
-// The per-iteration records of a solve as the JSON reports of warp and tetwarp write them, and warp's progress line.
+// warp's progress line of a solve step (the report's records are Core's ffReportJSON.h).
 #include "ffFoldoverFreeDeformation.h"
-
-#include <nlohmann/json.hpp>
 
 #include <iomanip>
 #include <sstream>
@@ -12,25 +10,6 @@
 
 namespace foldfree
 {
-
-/** One object per step: iteration, delta, delta_bound, `residualKey` (the residual to the final targets),
- * min_step_det, rerouted_pairs, seconds. */
-inline nlohmann::json
-IterationRecordsJSON(const std::vector<IterationRecord> & records, const char * residualKey)
-{
-  nlohmann::json list = nlohmann::json::array();
-  for (const IterationRecord & record : records)
-  {
-    list.push_back({ { "iteration", record.Iteration },
-                     { "delta", record.StepLength },
-                     { "delta_bound", record.StepLengthBound },
-                     { residualKey, record.Residual },
-                     { "min_step_det", record.MinimumStepDeterminant },
-                     { "rerouted_pairs", record.ReroutedPairs },
-                     { "seconds", record.Seconds } });
-  }
-  return list;
-}
 
 /** The progress line of a warp step: delta, the landmark residual (mm), the step's smallest det, rerouted pairs
  * when there are any, and its time. */

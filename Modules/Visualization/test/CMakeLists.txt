@@ -1,7 +1,7 @@
 # The brute-force comparison in ffSurfaceChecksGTest.cxx calls the library's own triangle-pair predicate, declared in
 # the private header src/ffTrianglePairIntersection.h.
 foldfree_add_gtest_driver(Visualization
-  SOURCES ffSurfaceIOGTest.cxx ffSurfaceChecksGTest.cxx ffVolumeSurfaceGTest.cxx
+  SOURCES ffSurfaceIOGTest.cxx ffSurfaceChecksGTest.cxx ffVolumeSurfaceGTest.cxx ffIsosurfaceAnalysisGTest.cxx
   LIBRARIES FoldFree::Visualization)
 target_include_directories(FoldFreeVisualizationGTestDriver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 
@@ -14,7 +14,7 @@ foldfree_add_gtest_driver(Visualization NAME Rendering NEEDS_DISPLAY
 # Fig. 4-5 on the AAL atlas's Precentral_L (Debian mricron-data): ITK's thin-plate spline against the foldover-free
 # warp, on the label map and on the surface's vertices.
 if(FOLDFREE_MODULE_Registration)
-  foldfree_add_gtest_driver(Visualization NAME Precentral
+  foldfree_add_gtest_driver(Visualization NAME Precentral SLOW "^PrecentralFold[.]"
     SOURCES ffPrecentralFoldGTest.cxx
     LIBRARIES FoldFree::Visualization FoldFree::Registration)
 endif()
