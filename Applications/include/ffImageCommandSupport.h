@@ -3,6 +3,7 @@
 // What the image subcommands share that needs no ITK header: progress on a terminal, text outputs, errors as one
 // line. Image information is Registration's (ffImageInformation.h), its ITK reading and writing ffImageFileIO.h.
 #include "ffImageInformation.h"
+#include "ffElapsedSeconds.h"
 #include "ffLandmarkFileIO.h"
 
 #include <chrono>
@@ -16,12 +17,6 @@ namespace foldfree
 {
 
 /** Wall-clock seconds since `start` (the timings of the reports). */
-inline double
-SecondsSince(std::chrono::steady_clock::time_point start)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 /** Runs a subcommand's work: its InputError, itk::ExceptionObject or other exception becomes one line
  * "foldfree <command>: message" on `err` (WithoutLibraryInternals, and NameLandmarkFile with the landmark files the
  * command read) and ExitFailure. */

@@ -41,17 +41,6 @@ struct DemoSettings
   bool Quiet{ false };
 };
 
-double
-LargestResidual(const ConstraintReport & constraints)
-{
-  double largest = 0.0;
-  for (double residual : constraints.Residuals)
-  {
-    largest = std::max(largest, residual);
-  }
-  return largest;
-}
-
 int
 RunDemo(const DemoSettings & settings,
         const LandmarkPairTable & table,
@@ -85,7 +74,7 @@ RunDemo(const DemoSettings & settings,
   const LandmarkGridDemoResult result = DeformLandmarkGrid(table, demo);
   out << std::setprecision(4) << (result.Solve.Converged ? "converged" : "NOT converged") << " after "
       << result.Solve.Iterations.size() << " iterations (" << result.Solve.StopReason << "): landmark residual "
-      << std::setprecision(3) << LargestResidual(result.Constraints) << " (tolerance " << result.Solve.Tolerance
+      << std::setprecision(3) << result.Constraints.MaximumResidual() << " (tolerance " << result.Solve.Tolerance
       << "), min det J " << result.Quality.MinimumDeterminant << " over " << result.Grid.Samples << " samples, "
       << result.Quality.Folded << " folded; " << result.Solve.ReroutedPairs << " crossing pair(s) rerouted; "
       << std::setprecision(3) << result.Seconds << " s\n";

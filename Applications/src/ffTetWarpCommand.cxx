@@ -75,17 +75,6 @@ OptionalPath(const std::string & path)
   return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
 }
 
-double
-LargestResidual(const ConstraintReport & constraints)
-{
-  double largest = 0.0;
-  for (double residual : constraints.Residuals)
-  {
-    largest = std::max(largest, residual);
-  }
-  return largest;
-}
-
 DomainRule
 ParseDomain(const std::string & text)
 {
@@ -238,7 +227,7 @@ PrintTetWarpSummary(const TetWarpSettings & settings,
                     double totalSeconds,
                     std::ostream & out)
 {
-  const double largestResidual = LargestResidual(result.Constraints);
+  const double largestResidual = result.Constraints.MaximumResidual();
   const TetrahedralMeshDeformationResult & deformed = result.Deformed;
   out << std::setprecision(6) << "foldfree tetwarp: " << result.Constraints.Residuals.size()
       << " landmark pairs, kernel " << result.Solve.Kernel << "\n"
@@ -340,7 +329,7 @@ RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & 
   if (!result.Solve.Converged)
   {
     err << "foldfree tetwarp: the landmarks were not all reached (largest residual "
-        << LargestResidual(result.Constraints)
+        << result.Constraints.MaximumResidual()
         << "); the outputs are written and no tetrahedron is inverted, but see the report\n";
     return ExitFailure;
   }

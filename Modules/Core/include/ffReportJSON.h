@@ -99,18 +99,35 @@ struct ConstraintReport
   /** Per constraint |C_i - C_i*|, in the solve's unit. */
   std::vector<double> Residuals;
 
+  /** The largest residual, 0 without constraints; a residual that is not finite wins (it must not hide behind the
+   * others' maximum). */
+  double
+  MaximumResidual() const
+  {
+    double largest = 0.0;
+    for (double residual : Residuals)
+    {
+      if (!std::isfinite(residual))
+      {
+        return residual;
+      }
+      largest = std::max(largest, residual);
+    }
+    return largest;
+  }
+
   /** "constraints": count, max_residual, residuals. */
   nlohmann::json
   ToJSON() const
   {
     nlohmann::json residuals = nlohmann::json::array();
-    double largest = 0.0;
     for (double residual : Residuals)
     {
       residuals.push_back(ReportNumber(residual));
-      largest = std::isfinite(residual) ? std::max(largest, residual) : residual;
     }
-    return { { "count", Residuals.size() }, { "max_residual", ReportNumber(largest) }, { "residuals", residuals } };
+    return { { "count", Residuals.size() },
+             { "max_residual", ReportNumber(MaximumResidual()) },
+             { "residuals", residuals } };
   }
 };
 

@@ -1,4 +1,5 @@
 #include "ffMeshPairProcessing.h"
+#include "ffElapsedSeconds.h"
 
 #include "ffFoldoverFreeDeformation.h"
 #include "ffInputError.h"
@@ -11,15 +12,6 @@
 
 namespace foldfree
 {
-namespace
-{
-double
-SecondsFrom(std::chrono::steady_clock::time_point start)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-} // namespace
-
 nlohmann::json
 ToJSON(const TriangleQuality & quality)
 {
@@ -100,7 +92,7 @@ PartitionMeshPair(const MeshPair & pair, const PartitionOptions & options)
   result.Options = options;
   const auto start = std::chrono::steady_clock::now();
   result.Partition = PartitionAndRefine(pair.Before.Vertices, pair.After.Vertices, pair.Before.Triangles, options);
-  result.Seconds = SecondsFrom(start);
+  result.Seconds = SecondsSince(start);
   for (Eigen::Index f = 0; f < result.Partition.Label.size(); ++f)
   {
     result.StretchFaces += result.Partition.Label(f) > 0;
@@ -200,7 +192,7 @@ SmoothTriangleMesh(const PointMatrix<3> & vertices,
     result.IterationLimit = options.Steps;
     result.Smoothing = CurvatureFlowSmoothing(vertices, triangles, options);
   }
-  result.Seconds = SecondsFrom(start);
+  result.Seconds = SecondsSince(start);
   result.After = ComputeTriangleQuality(result.Smoothing.Vertices, triangles);
   result.VolumeAfter = SignedVolume(result.Smoothing.Vertices, triangles);
   result.VolumeChange =

@@ -1,4 +1,5 @@
 #include "ffSkinSliding.h"
+#include "ffElapsedSeconds.h"
 
 #include "ffDiskEmbedding.h"
 #include "ffInputError.h"
@@ -25,12 +26,6 @@ namespace
 {
 
 using Clock = std::chrono::steady_clock;
-
-double
-SecondsSince(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 void
 ValidateInput(const PointMatrix<3> & before, const PointMatrix<3> & after, const TriangleMatrix & triangles)

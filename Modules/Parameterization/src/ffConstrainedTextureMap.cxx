@@ -1,19 +1,11 @@
 #include "ffConstrainedTextureMap.h"
+#include "ffElapsedSeconds.h"
 
 #include <chrono>
 #include <cmath>
 
 namespace foldfree
 {
-namespace
-{
-double
-SecondsFrom(std::chrono::steady_clock::time_point start)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-} // namespace
-
 QualityReport
 TextureTriangleQuality(const PointMatrix<3> & vertices, const PointMatrix<2> & uv, const TriangleMatrix & triangles)
 {
@@ -52,14 +44,14 @@ ComputeConstrainedTextureMap(const PointMatrix<3> & vertices,
   const auto start = std::chrono::steady_clock::now();
   const DiskEmbedding embedding = EmbedDisk(vertices, triangles, settings.Boundary, settings.MeshContext);
   ValidateTextureConstraints(embedding, constraints, targets, settings.ConstraintsContext);
-  result.EmbeddingSeconds = SecondsFrom(start);
+  result.EmbeddingSeconds = SecondsSince(start);
   result.InputVertices = vertices.rows();
   result.InputTriangles = triangles.rows();
   result.BoundaryLoops = embedding.Loops.size();
 
   const auto solveStart = std::chrono::steady_clock::now();
   result.Map = ReparameterizeWithConstraints(embedding, constraints, targets, settings.Reparameterization);
-  result.SolveSeconds = SecondsFrom(solveStart);
+  result.SolveSeconds = SecondsSince(solveStart);
   const FoldoverFreeDeformationOptions & options = settings.Reparameterization.Deformation;
   result.Solve.Kernel = options.Kernel.Describe();
   result.Solve.SafetyFactor = options.SafetyFactor;
@@ -82,7 +74,7 @@ ComputeConstrainedTextureMap(const PointMatrix<3> & vertices,
     const auto baselineStart = std::chrono::steady_clock::now();
     result.OneShot = OneShotRBFReparameterization(embedding, constraints, targets, options.Kernel);
     result.Harmonic = ConstrainedHarmonicMap(embedding, constraints, targets);
-    result.BaselineSeconds = SecondsFrom(baselineStart);
+    result.BaselineSeconds = SecondsSince(baselineStart);
   }
   return result;
 }

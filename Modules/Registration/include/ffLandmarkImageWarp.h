@@ -64,16 +64,11 @@ struct LandmarkImageWarpResult
   /** Central differences of the written displacement field, at every output voxel. */
   QualityReport Quality;
 
-  /** max |T(fixed_i) - moving_i|, mm (NaN if a residual is). */
+  /** max |T(fixed_i) - moving_i|, mm (not finite if a residual is). */
   double
   LargestResidual() const
   {
-    double largest = 0.0;
-    for (double residual : Constraints.Residuals)
-    {
-      largest = std::isfinite(residual) ? std::max(largest, residual) : residual;
-    }
-    return largest;
+    return Constraints.MaximumResidual();
   }
 
   /** The written field folds (central differences or the strict test of Liu et al. 2024). */

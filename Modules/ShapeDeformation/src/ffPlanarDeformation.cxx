@@ -1,4 +1,5 @@
 #include "ffPlanarDeformation.h"
+#include "ffElapsedSeconds.h"
 
 #include "ffConstrainedReparameterization.h"
 #include "ffDiskEmbedding.h"
@@ -10,15 +11,6 @@
 
 namespace foldfree
 {
-namespace
-{
-double
-SecondsSince(std::chrono::steady_clock::time_point start)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-} // namespace
-
 std::string
 LocalStepBoundName(LocalStepBound bound)
 {

@@ -1,4 +1,5 @@
 #include "ffSparseGridWarp.h"
+#include "ffElapsedSeconds.h"
 
 #include "ffInputError.h"
 
@@ -31,12 +32,6 @@ using Clock = std::chrono::steady_clock;
 using openvdb::Coord;
 using openvdb::MaskTree;
 using openvdb::Vec3d;
-
-double
-SecondsSince(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 std::string
 Count(std::size_t n)

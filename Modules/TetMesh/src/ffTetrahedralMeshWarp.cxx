@@ -1,4 +1,5 @@
 #include "ffTetrahedralMeshWarp.h"
+#include "ffElapsedSeconds.h"
 
 #include "ffInputError.h"
 #include "ffSurfaceChecks.h"
@@ -8,15 +9,6 @@
 
 namespace foldfree
 {
-namespace
-{
-double
-SecondsFrom(std::chrono::steady_clock::time_point start)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-} // namespace
-
 void
 FlipRASAndLPS(PointMatrix<3> & points)
 {
@@ -129,7 +121,7 @@ WarpTetrahedralMesh(const TetrahedralMesh & mesh,
   }
   const auto start = std::chrono::steady_clock::now();
   result.Deformed = DeformTetrahedralMesh(mesh, fixed, moving, options);
-  result.DeformSeconds = SecondsFrom(start);
+  result.DeformSeconds = SecondsSince(start);
   if (settings.Progress)
   {
     settings.Progress(1.0);
@@ -157,7 +149,7 @@ WarpTetrahedralMesh(const TetrahedralMesh & mesh,
   {
     const auto oneShotStart = std::chrono::steady_clock::now();
     result.OneShot = DeformTetrahedralMeshOneShot(mesh, fixed, moving, options.Kernel);
-    result.OneShotSeconds = SecondsFrom(oneShotStart);
+    result.OneShotSeconds = SecondsSince(oneShotStart);
     result.OneShotQuality = TetrahedronVolumeQuality(result.OneShot->VolumeRatios);
     result.OneShotBoundaryIntersections = BoundarySelfIntersections(result.Boundary, result.OneShot->Positions);
   }

@@ -1,4 +1,5 @@
 #include "ffIsosurfaceAnalysis.h"
+#include "ffElapsedSeconds.h"
 
 #include "ffInputError.h"
 
@@ -8,15 +9,6 @@
 
 namespace foldfree
 {
-namespace
-{
-double
-SecondsFrom(std::chrono::steady_clock::time_point start)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-} // namespace
-
 nlohmann::json
 ToJSON(const SurfaceCheckReport & check)
 {
@@ -89,7 +81,7 @@ AnalyzeIsosurface(const ScalarVolume & volume,
     throw InputError(context + " (" + what.str() + "): " + error.what());
   }
   analysis.What = what.str();
-  analysis.ExtractSeconds = SecondsFrom(extractStart);
+  analysis.ExtractSeconds = SecondsSince(extractStart);
   if (!colour.Values.empty())
   {
     analysis.Scalars = SampleVolume(colour, analysis.Surface.Vertices, 0.0);
@@ -97,7 +89,7 @@ AnalyzeIsosurface(const ScalarVolume & volume,
   }
   const auto checkStart = std::chrono::steady_clock::now();
   analysis.Check = CheckSurface(analysis.Surface, true);
-  analysis.CheckSeconds = SecondsFrom(checkStart);
+  analysis.CheckSeconds = SecondsSince(checkStart);
   analysis.EnclosedVolume = SignedVolume(analysis.Surface);
   return analysis;
 }
