@@ -12,6 +12,7 @@ add_library(FoldFreeCore
   src/ffImageFileChecks.cxx
   src/ffLandmarkFileIO.cxx
   src/ffCompositeMapJSON.cxx
+  src/ffCompositeMapParameters.cxx
   src/ffDigitalDiffeomorphism.cxx
   src/ffLandmarkGridDemo.cxx
   src/ffCoreInstantiation2D.cxx

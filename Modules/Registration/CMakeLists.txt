@@ -1,9 +1,9 @@
 # FoldFreeRegistration: see module.cmake. The ITK classes are templates in include/ (.h + .hxx); the library holds
-# the parts that are not templates on ITK types: the map as an ITK transform's FixedParameters, checked image file
-# IO (ffImageFileIO.cxx), and reading ITK transforms, fields, transformix and ANTs point files (ffTransformInput.cxx). (The landmark files
-# and the JSON transform file are Core's: an Eigen-only user reads them without ITK.)
+# checked image file IO (ffImageFileIO.cxx) and the reading of ITK transforms, fields, transformix and ANTs point files
+# (ffTransformInput.cxx). The landmark files, the JSON transform file and the map's flat FixedParameters encoding are
+# Core's: an Eigen-only user reads them without ITK, and the fuzzers (clang, which Debian's ITK headers refuse) reach
+# them without an ITK translation unit.
 add_library(FoldFreeRegistration
-  src/ffCompositeMapParameters.cxx
   src/ffImageFileIO.cxx
   src/ffTransformInput.cxx)
 add_library(FoldFree::Registration ALIAS FoldFreeRegistration)

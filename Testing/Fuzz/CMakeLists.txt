@@ -14,11 +14,11 @@ endfunction()
 
 foldfree_add_fuzzer(ffFuzzLandmarkPairTable FoldFree::Core)
 foldfree_add_fuzzer(ffFuzzImageFileChecks FoldFree::Core)
-if(FOLDFREE_MODULE_Registration)
-  foldfree_add_fuzzer(ffFuzzLandmarkSet FoldFree::Registration)
-  foldfree_add_fuzzer(ffFuzzTransformFile FoldFree::Registration)
-  foldfree_add_fuzzer(ffFuzzCompositeMapParameters FoldFree::Registration)
-endif()
+# The landmark, JSON transform and FixedParameters parsers are Core's (ITK-free): Debian's ITK headers accept GCC only
+# ("Unsupported compiler" under clang), so no fuzz target may link an ITK translation unit.
+foldfree_add_fuzzer(ffFuzzLandmarkSet FoldFree::Core)
+foldfree_add_fuzzer(ffFuzzTransformFile FoldFree::Core)
+foldfree_add_fuzzer(ffFuzzCompositeMapParameters FoldFree::Core)
 if(FOLDFREE_MODULE_Visualization)
   foldfree_add_fuzzer(ffFuzzSurfaceFile FoldFree::Visualization)
 endif()
