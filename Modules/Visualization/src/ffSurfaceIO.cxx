@@ -32,6 +32,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -112,12 +113,18 @@ CheckReadable(const std::string & path)
   }
 }
 
-/** vtkOBJReader reads a coordinate it cannot parse ("abc", "nan") as 0 and skips face indices out of range without a
- * word: every `v`, `vt`, `vn` value and every `f` index is checked here first, with the 1-based line. */
-void
-CheckOBJText(const std::string & path, const std::string & contents)
+/** vtkOBJReader reads a coordinate it cannot parse ("abc", "nan") as 0, skips face indices out of range without a word,
+ * and crashes on texture or normal indices it cannot pair up ("f 1/ 2/ 3/", "f 1 2/ 3", "f 1/1 2/1 3/1" with no `vt`).
+ * So every `v`, `vt`, `vn` value and every `f`, `l`, `p` index is checked here, naming the 1-based line, and what VTK
+ * reads is a canonical copy: `v x y z` with the file's own digits and elements of absolute vertex indices only. Texture
+ * coordinates, normals, colours, groups and materials are not part of a TriangleSurface, so none of VTK's code for
+ * them runs on hostile input. */
+std::string
+CanonicalOBJText(const std::string & path, const std::string & contents)
 {
   std::istringstream file(contents);
+  std::string canonical;
+  canonical.reserve(contents.size());
   std::string line;
   std::size_t number = 0;
   // Elements defined so far: vertices, texture coordinates, normals.
@@ -155,6 +162,10 @@ CheckOBJText(const std::string & path, const std::string & contents)
       continue;
     }
     const std::string & key = fields[0];
+    if (fields.back() == "\\")
+    {
+      fail("a line continued with '\\' is not supported: write each element on one line");
+    }
     if (key == "v" || key == "vt" || key == "vn")
     {
       const std::size_t needed = key == "vt" ? 2 : 3;
@@ -173,54 +184,101 @@ CheckOBJText(const std::string & path, const std::string & contents)
         }
       }
       ++counts[key == "v" ? 0 : (key == "vt" ? 1 : 2)];
+      if (key == "v")
+      {
+        canonical += "v " + fields[1] + ' ' + fields[2] + ' ' + fields[3] + '\n';
+      }
     }
     else if (key == "f" || key == "l" || key == "p")
     {
+      const std::size_t fewest = key == "f" ? 3 : (key == "l" ? 2 : 1);
+      if (fields.size() < fewest + 1)
+      {
+        fail("'" + key + "' needs at least " + std::to_string(fewest) + " vertices, found " +
+             std::to_string(fields.size() - 1));
+      }
+      canonical += key;
+      // The corners of one element all take the same form: v, v/vt, v//vn or v/vt/vn (bit 1: vt, bit 2: vn).
+      int elementForm = -1;
       for (std::size_t k = 1; k < fields.size(); ++k)
       {
-        // v, v/vt, v//vn or v/vt/vn: each index must name an element defined so far (negative ones count back from
-        // the last). vtkOBJReader crashes on a texture or normal index out of range.
         const std::string & corner = fields[k];
+        const auto malformed = [&]()
+        { fail("face index '" + corner.substr(0, 40) + "' is not an integer (or v/vt, v//vn, v/vt/vn of integers)"); };
+        std::array<std::string, 3> parts;
+        std::size_t partCount = 0;
         std::size_t begin = 0;
-        for (int part = 0; part < 3 && begin <= corner.size(); ++part)
+        while (true)
         {
-          const std::size_t slash = std::min(corner.find('/', begin), corner.size());
-          const std::string text = corner.substr(begin, slash - begin);
+          const std::size_t slash = corner.find('/', begin);
+          if (partCount == 3)
+          {
+            malformed();
+          }
+          parts[partCount++] = corner.substr(begin, slash == std::string::npos ? std::string::npos : slash - begin);
+          if (slash == std::string::npos)
+          {
+            break;
+          }
           begin = slash + 1;
-          if (text.empty() && part > 0)
+        }
+        // "1/" and "1/2/" end in a slash, "1//" has neither; only the middle part may be empty, and only before a
+        // normal.
+        if (parts[0].empty() || (partCount >= 2 && parts[partCount - 1].empty()))
+        {
+          malformed();
+        }
+        const int form = (partCount >= 2 && !parts[1].empty() ? 1 : 0) | (partCount == 3 ? 2 : 0);
+        if (elementForm >= 0 && form != elementForm)
+        {
+          fail("corner '" + corner.substr(0, 40) +
+               "' mixes forms: every corner of one element must be v, v/vt, v//vn "
+               "or v/vt/vn alike");
+        }
+        elementForm = form;
+        long long vertex = 0;
+        for (std::size_t part = 0; part < partCount; ++part)
+        {
+          if (parts[part].empty())
           {
             continue; // v//vn
           }
           char * end = nullptr;
           errno = 0;
-          const long long index = std::strtoll(text.c_str(), &end, 10);
-          if (end == text.c_str() || *end != '\0' || errno == ERANGE)
+          const long long index = std::strtoll(parts[part].c_str(), &end, 10);
+          if (end == parts[part].c_str() || *end != '\0' || errno == ERANGE)
           {
-            fail("face index '" + corner.substr(0, 40) + "' is not an integer (or v/vt/vn of integers)");
+            malformed();
           }
           const long long defined = counts[part];
           const char * const what[] = { "vertex", "texture coordinate", "normal" };
           if (index == 0 || index > defined || index < -defined)
           {
             fail("face index " + std::to_string(index) + " refers to no " + what[part] + " (" +
-                 std::to_string(defined) + " so far; OBJ indices start at 1)");
+                 std::to_string(defined) + " so far; OBJ indices start at 1, negative ones count back from the last)");
           }
-          if (index < 0)
+          if (part == 0)
           {
-            fail("relative (negative) face index " + std::to_string(index) + ": not supported by the OBJ reader");
+            vertex = index > 0 ? index : defined + 1 + index; // a negative index counts back from the last vertex
           }
         }
+        canonical += ' ' + std::to_string(vertex);
       }
+      canonical += '\n';
     }
   }
+  return canonical;
 }
 
 /** vtkSTLReader reads a file that begins with "solid" as ASCII and, when that fails, as binary, allocating the
- * triangle count found at byte 80 whatever the file's size (a damaged ASCII file asked for 16 GB). So an ASCII STL is
- * checked here against the grammar (solid; facet normal, outer loop, three vertex lines, endloop, endfacet;
- * endsolid), with finite numbers, and a binary one must hold the 50 bytes of every triangle its count declares. */
-void
-CheckSTLFile(const std::string & path)
+ * triangle count found at byte 80 whatever the file's size (a damaged ASCII file asked for 16 GB; so did one whose
+ * only fault was a form feed between "facet" and "normal"). So an ASCII STL is checked here against the grammar
+ * (solid; facet normal, outer loop, three vertex lines, endloop, endfacet; endsolid), with finite numbers, and what
+ * VTK reads is a canonical copy (one solid, one keyword per line, single spaces, every number printed back to 17
+ * digits) its parser cannot fail on; a binary one must hold the 50 bytes of every triangle its count declares and is
+ * read as it is (the returned text is then empty). */
+std::string
+CanonicalSTLText(const std::string & path)
 {
   std::ifstream file(path, std::ios::binary);
   std::error_code error;
@@ -233,7 +291,7 @@ CheckSTLFile(const std::string & path)
   // Some exporters begin a binary file's header with "solid" too: its size then tells.
   if (counted && 84 + 50 * triangles == bytes)
   {
-    return;
+    return {};
   }
   file.clear();
   file.seekg(0);
@@ -274,8 +332,10 @@ CheckSTLFile(const std::string & path)
   std::size_t number = 1;
   const auto fail = [&](const std::string & message)
   { throw InputError(path + " line " + std::to_string(number) + ": " + message); };
+  std::string canonical = "solid\n";
   const auto numbers = [&](std::istringstream & words, int count, const std::string & what)
   {
+    canonical += what;
     for (int i = 0; i < count; ++i)
     {
       std::string word;
@@ -286,7 +346,11 @@ CheckSTLFile(const std::string & path)
       {
         fail(what + " needs " + std::to_string(count) + " finite numbers ('" + word.substr(0, 40) + "')");
       }
+      char printed[32];
+      std::snprintf(printed, sizeof(printed), " %.17g", value);
+      canonical += printed;
     }
+    canonical += '\n';
     std::string extra;
     if (words >> extra)
     {
@@ -340,6 +404,7 @@ CheckSTLFile(const std::string & path)
         {
           fail("expected 'outer loop', found '" + keyword.substr(0, 40) + "'");
         }
+        canonical += "outer loop\n";
         expected = Expect::Vertex;
         vertices = 0;
         break;
@@ -356,6 +421,7 @@ CheckSTLFile(const std::string & path)
         {
           fail("expected 'endloop' after 3 vertices, found '" + keyword.substr(0, 40) + "'");
         }
+        canonical += "endloop\n";
         expected = Expect::EndFacet;
         break;
       case Expect::EndFacet:
@@ -363,6 +429,7 @@ CheckSTLFile(const std::string & path)
         {
           fail("expected 'endfacet', found '" + keyword.substr(0, 40) + "'");
         }
+        canonical += "endfacet\n";
         expected = Expect::FacetOrEndSolid;
         break;
     }
@@ -376,6 +443,7 @@ CheckSTLFile(const std::string & path)
     // Also what VTK's ASCII parser refuses before it falls back to reading the file as binary.
     throw InputError(path + ": the ASCII STL holds no facet");
   }
+  return canonical + "endsolid\n";
 }
 
 /** Runs `reader` on `path`, throwing InputError with VTK's own message on failure. */
@@ -398,6 +466,103 @@ RunReader(TReader * reader, const std::string & path, VTKMessages * messages)
   return reader->GetOutput();
 }
 
+/** vtkXMLPolyDataReader trusts the counts in a file's tags: NumberOfComponents="-3" made it resize a vector to a
+ * negative size (std::length_error through code that cannot pass it on: the process aborted), and a count of
+ * points or cells is allocated before any data is read. Every tag before the appended data is checked here:
+ * NumberOfComponents is an integer in 1..1024, every other NumberOf... a non-negative integer no larger than the
+ * file could hold (a value takes at least a byte; zlib, LZ4 and LZMA expand at most about 1,100 times), so what VTK
+ * allocates stays within a few hundred times the file's size. */
+void
+CheckVTPCounts(const std::string & path)
+{
+  std::ifstream file(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::size_t appended = bytes.find("<AppendedData");
+  const std::string tags = bytes.substr(0, appended);
+  const bool compressed = tags.find("compressor=") != std::string::npos;
+  const unsigned long long largest = (compressed ? 1100ULL : 1ULL) * bytes.size() + 16;
+  std::size_t at = 0;
+  while ((at = tags.find('<', at)) != std::string::npos)
+  {
+    const std::size_t end = tags.find('>', at);
+    const std::string tag = tags.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    at = end == std::string::npos ? tags.size() : end;
+    const std::string name = tag.substr(1, tag.find_first_of(" \t\r\n/>", 1) - 1);
+    for (std::size_t attribute = tag.find("NumberOf"); attribute != std::string::npos;
+         attribute = tag.find("NumberOf", attribute + 1))
+    {
+      const std::size_t equals = tag.find('=', attribute);
+      const std::size_t open = tag.find_first_of("\"'", equals);
+      if (equals == std::string::npos || open == std::string::npos)
+      {
+        break; // not an attribute: VTK's XML parser says what is wrong
+      }
+      const std::string key = tag.substr(attribute, tag.find_first_of(" \t\r\n=", attribute) - attribute);
+      const std::size_t close = tag.find(tag[open], open + 1);
+      const std::string value = tag.substr(open + 1, close == std::string::npos ? std::string::npos : close - open - 1);
+      const bool components = key == "NumberOfComponents";
+      const auto refuse = [&](const std::string & why)
+      {
+        throw InputError(path + ": <" + name.substr(0, 40) + "> " + key.substr(0, 40) + "=\"" + value.substr(0, 40) +
+                         "\": " + why);
+      };
+      char * stop = nullptr;
+      errno = 0;
+      const long long count = std::strtoll(value.c_str(), &stop, 10);
+      if (value.empty() || stop == value.c_str() || *stop != '\0' || errno == ERANGE)
+      {
+        refuse("not an integer");
+      }
+      if (components && (count < 1 || count > 1024))
+      {
+        refuse("the number of components must be 1 to 1024");
+      }
+      if (!components && count < 0)
+      {
+        refuse("a count cannot be negative");
+      }
+      if (!components && static_cast<unsigned long long>(count) > largest)
+      {
+        refuse("more than a file of " + std::to_string(bytes.size()) + " bytes can hold" +
+               (compressed ? " compressed" : ""));
+      }
+      attribute = close == std::string::npos ? tag.size() : close;
+    }
+  }
+}
+
+/** Runs `reader` on `text`, the canonical copy of `path` its checks wrote, saved in the temporary folder (not the
+ * input's, which may be read-only) and removed afterwards; errors name `path`. */
+template <typename TReader>
+vtkSmartPointer<vtkPolyData>
+RunReaderOnCopy(TReader * reader, const std::string & path, const std::string & text, VTKMessages * messages)
+{
+  const std::filesystem::path copy =
+    std::filesystem::temp_directory_path() /
+    ("foldfree-surface-" + std::to_string(::getpid()) + "-" + std::filesystem::path(path).filename().string());
+  RegisterTemporaryFile(copy.string());
+  const auto removeCopy = [&copy]()
+  {
+    std::error_code ignored;
+    std::filesystem::remove(copy, ignored);
+    UnregisterTemporaryFile(copy.string());
+  };
+  std::ofstream(copy, std::ios::binary) << text;
+  try
+  {
+    auto data = RunReader(reader, copy.string(), messages);
+    removeCopy();
+    return data;
+  }
+  catch (const InputError & error)
+  {
+    removeCopy();
+    std::string message = error.what();
+    message.replace(0, copy.string().size(), path);
+    throw InputError(message);
+  }
+}
+
 vtkSmartPointer<vtkPolyData>
 ReadPolyData(const std::string & path, SurfaceFormat format)
 {
@@ -406,11 +571,12 @@ ReadPolyData(const std::string & path, SurfaceFormat format)
   {
     case SurfaceFormat::STL:
     {
-      CheckSTLFile(path);
+      const std::string canonical = CanonicalSTLText(path);
       const auto reader = vtkSmartPointer<vtkSTLReader>::New();
       reader->MergingOn();
       reader->ScalarTagsOff();
-      return RunReader(reader.Get(), path, messages);
+      return canonical.empty() ? RunReader(reader.Get(), path, messages)
+                               : RunReaderOnCopy(reader.Get(), path, canonical, messages);
     }
     case SurfaceFormat::OBJ:
     {
@@ -420,44 +586,13 @@ ReadPolyData(const std::string & path, SurfaceFormat format)
       {
         throw InputError(path + ": " + problem);
       }
-      CheckOBJText(path, text);
-      std::ifstream original(path, std::ios::binary);
-      const std::string bytes((std::istreambuf_iterator<char>(original)), std::istreambuf_iterator<char>());
-      if (bytes == text)
-      {
-        const auto reader = vtkSmartPointer<vtkOBJReader>::New();
-        return RunReader(reader.Get(), path, messages);
-      }
-      // vtkOBJReader drops the first vertex after a byte order mark and reads CR-only lines as one: it reads a copy
-      // with LF line ends from the temporary folder (not the input's, which may be read-only).
-      const std::filesystem::path copy =
-        std::filesystem::temp_directory_path() /
-        ("foldfree-obj-" + std::to_string(::getpid()) + "-" + std::filesystem::path(path).filename().string());
-      RegisterTemporaryFile(copy.string());
-      const auto removeCopy = [&copy]()
-      {
-        std::error_code ignored;
-        std::filesystem::remove(copy, ignored);
-        UnregisterTemporaryFile(copy.string());
-      };
-      std::ofstream(copy, std::ios::binary) << text;
-      try
-      {
-        const auto reader = vtkSmartPointer<vtkOBJReader>::New();
-        auto data = RunReader(reader.Get(), copy.string(), messages);
-        removeCopy();
-        return data;
-      }
-      catch (const InputError & error)
-      {
-        removeCopy();
-        std::string message = error.what();
-        message.replace(0, copy.string().size(), path);
-        throw InputError(message);
-      }
+      // The canonical copy has no byte order mark and LF line ends too, which vtkOBJReader needs.
+      const auto reader = vtkSmartPointer<vtkOBJReader>::New();
+      return RunReaderOnCopy(reader.Get(), path, CanonicalOBJText(path, text), messages);
     }
     case SurfaceFormat::VTP:
     {
+      CheckVTPCounts(path);
       const auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
       reader->SetParserErrorObserver(messages);
       reader->SetReaderErrorObserver(messages);

@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace
@@ -384,11 +386,48 @@ TEST(SurfaceIO, RefusesOBJValuesThatAreNotNumbersNamingTheLine)
   // vtkOBJReader crashed on these: a texture coordinate or normal that does not exist.
   ExpectReadError(WriteFile(folder / "novt.obj", three + "f 1/1 2/1 3/1\n"), { "line 4", "no texture coordinate" });
   ExpectReadError(WriteFile(folder / "novn.obj", three + "vn 0 0 1\nf 1//1 2//2 3//1\n"), { "line 5", "no normal" });
-  ExpectReadError(WriteFile(folder / "relative.obj", three + "f -3 -2 -1\n"), { "line 4", "relative" });
-  // Slash forms that name what exists are fine.
+  // The fuzzer's crash (ffFuzzSurfaceFile): a slash with nothing after it, and corners of one face in different forms.
+  const std::string vt = three + "vt 0 0\n";
+  ExpectReadError(WriteFile(folder / "trailing.obj", three + "f 1/ 2 3\n"), { "line 4", "'1/'", "not an integer" });
+  ExpectReadError(WriteFile(folder / "trailing2.obj", vt + "f 1/ 2/ 3/\n"), { "line 5", "'1/'" });
+  ExpectReadError(WriteFile(folder / "trailing3.obj", vt + "f 1/1/ 2/1/ 3/1/\n"), { "line 5", "'1/1/'" });
+  ExpectReadError(WriteFile(folder / "double.obj", vt + "f 1// 2// 3//\n"), { "line 5", "'1//'" });
+  ExpectReadError(WriteFile(folder / "four.obj", vt + "vn 0 0 1\nf 1/1/1/1 2/1/1 3/1/1\n"), { "line 6", "'1/1/1/1'" });
+  ExpectReadError(WriteFile(folder / "mixed.obj", vt + "f 1 2/1 3\n"), { "line 5", "'2/1'", "mixes forms" });
+  ExpectReadError(WriteFile(folder / "mixed2.obj", vt + "vn 0 0 1\nf 1/1 2//1 3/1\n"), { "line 6", "'2//1'" });
+  ExpectReadError(WriteFile(folder / "two.obj", three + "f 1 2\n"), { "line 4", "at least 3 vertices", "found 2" });
+  ExpectReadError(WriteFile(folder / "line1.obj", three + "f 1 2 3\nl 1\n"), { "line 5", "at least 2" });
+  ExpectReadError(WriteFile(folder / "continued.obj", three + "f 1 2 \\\n3\n"), { "line 4", "continued" });
+  // Slash forms that name what exists are fine, and so are negative indices (counting back from the last vertex).
   const TriangleSurface slashes =
-    foldfree::ReadSurface(WriteFile(folder / "slashes.obj", three + "vt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\n"));
+    foldfree::ReadSurface(WriteFile(folder / "slashes.obj", vt + "vn 0 0 1\nf 1/1/1 2/1/1 3/1/1\n"));
   EXPECT_EQ(slashes.Triangles.rows(), 1);
+  const TriangleSurface normals =
+    foldfree::ReadSurface(WriteFile(folder / "normals.obj", vt + "vn 0 0 1\nf 1//1 2//1 3//1\n"));
+  EXPECT_EQ(normals.Triangles.rows(), 1);
+  const TriangleSurface relative =
+    foldfree::ReadSurface(WriteFile(folder / "relative.obj", three + "v 0 0 1\nf -4 -3 -2\nf -4 -2 -1\n"));
+  ASSERT_EQ(relative.Triangles.rows(), 2);
+  ASSERT_EQ(relative.Vertices.rows(), 4);
+  // Whatever order the reader keeps, the faces name vertices {0,1,2} and {0,2,3}: check by the coordinates they hold.
+  std::set<std::set<int>> faces;
+  for (Eigen::Index f = 0; f < relative.Triangles.rows(); ++f)
+  {
+    std::set<int> corners;
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::RowVector3d p = relative.Vertices.row(relative.Triangles(f, c));
+      corners.insert(int(p.x() + 2 * p.y() + 4 * p.z())); // (0,0,0)→0, (1,0,0)→1, (0,1,0)→2, (0,0,1)→4
+    }
+    faces.insert(corners);
+  }
+  EXPECT_EQ(faces, (std::set<std::set<int>>{ { 0, 1, 2 }, { 0, 2, 4 } }));
+  // Texture coordinates, normals, groups and materials do not reach VTK: nothing of them changes the surface.
+  const TriangleSurface plain = foldfree::ReadSurface(WriteFile(folder / "plain.obj", three + "f 1 2 3\n"));
+  const TriangleSurface decorated = foldfree::ReadSurface(
+    WriteFile(folder / "decorated.obj", "mtllib x.mtl\no thing\ng part\nusemtl red\ns 1\n" + vt + "f 1/1 2/1 3/1\n"));
+  EXPECT_EQ(plain.Vertices, decorated.Vertices);
+  EXPECT_EQ(plain.Triangles, decorated.Triangles);
 }
 
 /** The tetrahedron of TetrahedronPLY as binary PLY, built byte by byte: float x y z, then uchar count and int indices.
@@ -504,6 +543,52 @@ TEST(SurfaceIO, RefusesMalformedPLYAndSTLThatCrashedVTK)
   nul += "endsolid t\n";
   ExpectReadError(WriteFile(folder / "nul.stl", nul), { "line 1", "NUL byte" });
   ExpectReadError(WriteFile(folder / "empty.stl", "solid t\nendsolid t\n"), { "holds no facet" });
+  // The next finding (2026-12-22): form feeds between "facet" and "normal" passed the grammar, VTK's ASCII parser
+  // failed on them and read the file as binary, asking for 16 GB. VTK now reads the canonical copy of what the grammar
+  // read: white space of any kind, two solids and colour lines give the same surface as the plain file.
+  std::string odd = TetrahedronSTL;
+  const std::size_t split = odd.find(" facet normal -1");
+  ASSERT_NE(split, std::string::npos) << "the tetrahedron's third facet";
+  odd.insert(split, "endsolid one\nsolid two\ncolor 1 0 0\n");
+  for (const auto & [from, to] : std::vector<std::pair<std::string, std::string>>{
+         { "facet normal", "facet\f\f\f\fnormal" }, { "outer loop", "outer\t\vloop" }, { "endloop\n", "endloop\r\n" } })
+  {
+    for (std::size_t at = odd.find(from); at != std::string::npos; at = odd.find(from, at + to.size()))
+    {
+      odd.replace(at, from.size(), to);
+    }
+  }
+  const TriangleSurface plain = foldfree::ReadSurface(WriteFile(folder / "plain.stl", TetrahedronSTL));
+  const TriangleSurface spaced = foldfree::ReadSurface(WriteFile(folder / "spaced.stl", odd));
+  EXPECT_EQ(plain.Vertices, spaced.Vertices);
+  EXPECT_EQ(plain.Triangles, spaced.Triangles);
+  ExpectTetrahedron(spaced);
+}
+
+// The fuzzer's finding (2026-12-22): NumberOfComponents="-3" aborted the process inside vtkXMLPolyDataReader, and
+// counts are allocated before the data is read: every NumberOf... in the tags is checked first.
+TEST(SurfaceIO, RefusesVTPCountsThatCrashedVTK)
+{
+  const auto folder = foldfree::testing::TestOutputDirectory("SurfaceIO_VTPCounts");
+  const std::string good = StripVTP();
+  const auto with = [&](const std::string & from, const std::string & to)
+  {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+  };
+  EXPECT_EQ(foldfree::ReadSurface(WriteFile(folder / "good.vtp", good)).Triangles.rows(), 5);
+  ExpectReadError(WriteFile(folder / "negative.vtp", with("NumberOfComponents=\"3\"", "NumberOfComponents=\"-3\"")),
+                  { "<DataArray>", "NumberOfComponents=\"-3\"", "1 to 1024" });
+  ExpectReadError(WriteFile(folder / "zero.vtp", with("NumberOfComponents=\"3\"", "NumberOfComponents=\"0\"")),
+                  { "NumberOfComponents=\"0\"" });
+  ExpectReadError(WriteFile(folder / "huge.vtp", with("NumberOfPoints=\"7\"", "NumberOfPoints=\"900000000000\"")),
+                  { "<Piece>", "NumberOfPoints", "more than a file of" });
+  ExpectReadError(WriteFile(folder / "minus.vtp", with("NumberOfPolys=\"1\"", "NumberOfPolys='-1'")),
+                  { "NumberOfPolys=\"-1\"", "negative" });
+  ExpectReadError(WriteFile(folder / "word.vtp", with("NumberOfStrips=\"1\"", "NumberOfStrips=\"one\"")),
+                  { "NumberOfStrips", "not an integer" });
 }
 
 // Files from other systems: vtkOBJReader dropped the first vertex after a byte order mark, and OFF refused it.
