@@ -1,6 +1,8 @@
 // The foldfree command: only the dispatch table. Each subcommand is a function in its own source file.
 #include "ffCommand.h"
 #include "ffDemoCommand.h"
+#include "ffInputError.h"
+#include "ffInstructionSet.h"
 #include "ffTemporaryFiles.h"
 #include "ffVersion.h"
 #ifdef FOLDFREE_HAS_REGISTRATION
@@ -85,7 +87,11 @@ PrintUsage(std::ostream & out)
   out << "\noptions:\n"
       << "  -h, --help          this text\n"
       << "  --version           the FoldFree version\n"
-      << "  --extended-version  versions of FoldFree, its libraries and the compiler\n";
+      << "  --extended-version  versions of FoldFree, its libraries and the compiler; the CPU and instruction sets\n"
+      << "\nenvironment:\n"
+      << "  FOLDFREE_INSTRUCTION_SET  baseline, x86-64-v3 (AVX2) or x86-64-v4 (AVX-512): the path of the RBF loops\n"
+      << "                            (default: the best this CPU runs)\n"
+      << "  FOLDFREE_DATA_DIR         where the bundled data is (default: <executable>/../share/foldfree)\n";
 }
 } // namespace
 
@@ -97,6 +103,16 @@ main(int argc, char * argv[])
   if (argc < 2)
   {
     PrintUsage(std::cerr);
+    return foldfree::ExitUsage;
+  }
+  // A forced instruction set (FOLDFREE_INSTRUCTION_SET) is checked before any work, not at the first kernel call.
+  try
+  {
+    foldfree::ActiveInstructionSet();
+  }
+  catch (const foldfree::InputError & error)
+  {
+    std::cerr << "foldfree: " << error.what() << "\n";
     return foldfree::ExitUsage;
   }
   const std::string first = argv[1];

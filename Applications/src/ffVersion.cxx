@@ -1,4 +1,5 @@
 #include "ffVersion.h"
+#include "ffInstructionSet.h"
 
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
@@ -36,6 +37,15 @@ ExtendedVersionString()
        << "  compiler: GCC " << __VERSION__ << "\n"
 #endif
        << "  built with CMake " << FOLDFREE_CMAKE_VERSION << ", " << FOLDFREE_BUILD_TYPE << "\n";
+  // The radial-term loop's paths (ffInstructionSet.h): which this CPU runs, and which one runs.
+  std::string runs;
+  for (const InstructionSet set : SupportedInstructionSets())
+  {
+    runs += (runs.empty() ? "" : ", ") + InstructionSetName(set);
+  }
+  text << "  CPU: " << CPUModelName() << "\n"
+       << "  instruction sets: " << runs << "; active " << InstructionSetName(ActiveInstructionSet())
+       << " (FOLDFREE_INSTRUCTION_SET forces one)\n";
   return text.str();
 }
 

@@ -62,6 +62,10 @@ add_test(NAME foldfree.DemoOnBundledData COMMAND foldfree demo --quiet)
 set_tests_properties(foldfree.DemoOnBundledData PROPERTIES
   PASS_REGULAR_EXPRESSION "converged after [0-9]+ iterations.* 0 folded"
   LABELS "Applications;e2e")
+# Every instruction-set path of the RBF loops gives the same demo; unknown names are refused (FOLDFREE_INSTRUCTION_SET).
+add_test(NAME foldfree.EveryInstructionSet
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-instruction-sets.sh $<TARGET_FILE:foldfree>)
+set_tests_properties(foldfree.EveryInstructionSet PROPERTIES LABELS "Applications;e2e")
 if(FOLDFREE_MODULE_Registration)
   # The README's main job, end to end: Colin27 from mricron-data, the bundled swap landmarks, every output.
   add_test(NAME foldfree.MainJobColin27

@@ -11,6 +11,8 @@
 #include "itkFoldoverFreeLandmarkWarpImageFilter.h"
 
 #include "ffBenchmarkSupport.h"
+#include "ffInputError.h"
+#include "ffInstructionSet.h"
 #include "ffLandmarkFileIO.h"
 #include "ffTestingHelpers.h"
 
@@ -263,6 +265,8 @@ MaximumDisplacement(const Case & c)
 struct Result
 {
   std::string Method;
+  /** The radial-term path the FoldFree run took (ffInstructionSet.h); empty for ITK. */
+  std::string InstructionSet;
   double Seconds{ 0.0 };
   double PeakRSSAfterWarp{ 0.0 };
   double PeakRSSAfterAnalysis{ 0.0 };
@@ -470,6 +474,10 @@ ToJSON(const Result & r)
 {
   nlohmann::json j;
   j["method"] = r.Method;
+  if (!r.InstructionSet.empty())
+  {
+    j["instruction_set"] = r.InstructionSet;
+  }
   j["seconds"] = r.Seconds;
   j["peak_rss_mb_after_warp"] = r.PeakRSSAfterWarp;
   j["peak_rss_mb_after_analysis"] = r.PeakRSSAfterAnalysis;
@@ -509,6 +517,13 @@ ToJSON(const Result & r)
   return j;
 }
 
+/** "foldfree@x86-64-v4": the method and the path it took. */
+std::string
+Label(const Result & r)
+{
+  return r.InstructionSet.empty() ? r.Method : r.Method + "@" + r.InstructionSet;
+}
+
 const Result *
 Find(const std::vector<Result> & results, const std::string & method)
 {
@@ -528,8 +543,8 @@ PrintCase(const Case & c, const std::vector<Result> & results)
   const Result * itkResult = Find(results, MethodITK);
   std::printf(
     "\n== %s: %s (max displacement %.1f mm)\n", c.Name.c_str(), c.Description.c_str(), MaximumDisplacement(c));
-  std::printf("%-14s %8s %7s %10s %10s %9s %12s %6s %9s\n",
-              "method",
+  std::printf("%-26s %8s %7s %10s %10s %9s %12s %6s %9s\n",
+              "method@instruction-set",
               "seconds",
               "ratio",
               "folded-cd",
@@ -550,8 +565,8 @@ PrintCase(const Case & c, const std::vector<Result> & results)
     {
       std::snprintf(iterations, sizeof(iterations), "%zu", r.Iterations);
     }
-    std::printf("%-14s %8.2f %7s %10lu %10lu %9.3g %12.1e %6s %9.0f\n",
-                r.Method.c_str(),
+    std::printf("%-26s %8.2f %7s %10lu %10lu %9.3g %12.1e %6s %9.0f\n",
+                Label(r).c_str(),
                 r.Seconds,
                 ratio,
                 static_cast<unsigned long>(r.CentralDifferenceFolded),
@@ -585,7 +600,7 @@ PrintCase(const Case & c, const std::vector<Result> & results)
     const double other = r.Seconds - r.SolveSeconds - r.ResampleSeconds;
     std::printf("  %s: Update %.2f s = setup %.2f + RBF fit/evaluate %.2f + limit/move %.2f + resample %.2f + other "
                 "%.2f; analytic min det J %.3g, filter folded %lu; %s\n",
-                r.Method.c_str(),
+                Label(r).c_str(),
                 r.Seconds,
                 r.SetupSeconds,
                 r.EvaluateSeconds,
@@ -639,7 +654,7 @@ Failures(const Case & c, const Result & r)
   {
     return failures;
   }
-  const std::string where = c.Name + "/" + r.Method + ": ";
+  const std::string where = c.Name + "/" + Label(r) + ": ";
   if (!r.Converged)
   {
     failures.push_back(where + "did not converge (" + r.StopReason + ")");
@@ -674,14 +689,19 @@ struct Settings
   std::vector<std::string> Methods{ MethodITK, MethodFoldFree, MethodFoldFreePoints, MethodFoldFreeDD };
   int Threads{ 2 };
   std::string JSONPath;
+  /** Each FoldFree method runs once per set; default the one the library picks (FOLDFREE_INSTRUCTION_SET or best). */
+  std::vector<foldfree::InstructionSet> InstructionSets;
 };
 
 const char * const Usage =
   "usage: ffColin27WarpBenchmark [--case smooth12|random60|swap|all] [--method "
   "itk|foldfree|foldfree-points|foldfree-dd|all]\n"
-  "                              [--threads N] [--json FILE] [--smoke]\n"
+  "                              [--threads N] [--instruction-set LIST|all] [--json FILE] [--smoke]\n"
   "  --case, --method  comma-separated lists; default all (every case and method in this one process)\n"
   "  --threads N       ITK and TBB threads (default 2)\n"
+  "  --instruction-set baseline,x86-64-v3,x86-64-v4 or all (every path this CPU runs): each FoldFree method runs\n"
+  "                    once per path, each with its ratio to the same run's ITK TPS (default: the path the library\n"
+  "                    picks, i.e. FOLDFREE_INSTRUCTION_SET or the best)\n"
   "  --json FILE       write every figure to FILE\n"
   "  --smoke           the CTest configuration: --case smooth12 --method itk,foldfree\n";
 
@@ -757,6 +777,29 @@ ParseArguments(int argc, char * argv[])
     {
       settings.JSONPath = value();
     }
+    else if (argument == "--instruction-set")
+    {
+      const std::string text = value();
+      if (text == "all")
+      {
+        settings.InstructionSets = foldfree::SupportedInstructionSets();
+        continue;
+      }
+      std::istringstream stream(text);
+      std::string item;
+      while (std::getline(stream, item, ','))
+      {
+        try
+        {
+          settings.InstructionSets.push_back(foldfree::ParseInstructionSet(item, argument));
+          foldfree::SetInstructionSet(settings.InstructionSets.back());
+        }
+        catch (const foldfree::InputError & error)
+        {
+          throw UsageError(error.what());
+        }
+      }
+    }
     else if (argument == "--smoke")
     {
       settings.Cases = { "smooth12" };
@@ -771,6 +814,10 @@ ParseArguments(int argc, char * argv[])
     {
       throw UsageError("unknown argument '" + argument + "'");
     }
+  }
+  if (settings.InstructionSets.empty())
+  {
+    settings.InstructionSets = { foldfree::ActiveInstructionSet() };
   }
   return settings;
 }
@@ -811,6 +858,12 @@ Run(const Settings & settings)
   const double loadedRSS = PeakRSSMegabytes();
 
   const auto size = image->GetLargestPossibleRegion().GetSize();
+  std::string flags;
+  for (const std::string & flag : foldfree::CPUInstructionSetFlags())
+  {
+    flags += " " + flag;
+  }
+  std::printf("CPU: %s;%s\n", foldfree::CPUModelName().c_str(), flags.c_str());
   std::printf("Colin27 %s: %lux%lux%lu, %d threads (ITK and TBB), load average %s, peak RSS after reading %.0f MB\n",
               colin27.c_str(),
               static_cast<unsigned long>(size[0]),
@@ -829,6 +882,12 @@ Run(const Settings & settings)
   report["image"] = colin27;
   report["threads"] = settings.Threads;
   report["load_average_at_start"] = LoadAverage();
+  report["cpu_model"] = foldfree::CPUModelName();
+  report["cpu_instruction_set_flags"] = foldfree::CPUInstructionSetFlags();
+  for (const foldfree::InstructionSet set : foldfree::SupportedInstructionSets())
+  {
+    report["instruction_sets_this_cpu_runs"].push_back(foldfree::InstructionSetName(set));
+  }
   report["peak_rss_mb_after_reading"] = loadedRSS;
   std::vector<std::string> failures;
   for (const std::string & name : settings.Cases)
@@ -843,7 +902,15 @@ Run(const Settings & settings)
       }
       else
       {
-        results.push_back(RunFoldFree(image, c, method == MethodFoldFreeDD, method != MethodFoldFreePoints));
+        for (const foldfree::InstructionSet set : settings.InstructionSets)
+        {
+          foldfree::SetInstructionSet(set);
+          results.push_back(RunFoldFree(image, c, method == MethodFoldFreeDD, method != MethodFoldFreePoints));
+          results.back().InstructionSet = foldfree::InstructionSetName(set);
+          const auto found = Failures(c, results.back());
+          failures.insert(failures.end(), found.begin(), found.end());
+        }
+        continue;
       }
       const auto found = Failures(c, results.back());
       failures.insert(failures.end(), found.begin(), found.end());
@@ -855,14 +922,14 @@ Run(const Settings & settings)
     caseReport["max_displacement_mm"] = MaximumDisplacement(c);
     for (const Result & r : results)
     {
-      caseReport["methods"][r.Method] = ToJSON(r);
+      caseReport["methods"][Label(r)] = ToJSON(r);
     }
     const Result * itkResult = Find(results, MethodITK);
     for (const Result & r : results)
     {
       if (itkResult && r.IsFoldFree)
       {
-        caseReport["time_ratio_to_itk"][r.Method] = r.Seconds / itkResult->Seconds;
+        caseReport["time_ratio_to_itk"][Label(r)] = r.Seconds / itkResult->Seconds;
       }
     }
     report["cases"][c.Name] = caseReport;

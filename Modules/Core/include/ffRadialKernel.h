@@ -52,7 +52,10 @@ struct BiharmonicProfile
   {
     const double r = std::sqrt(r2);
     phi = r;
-    factor = r2 > 0.0 ? 1.0 / r : 0.0;
+    // Divide unconditionally, then select: a division under a condition is not turned into vector code without
+    // AVX-512's masks (it might trap), which left the x86-64-v3 and baseline paths scalar.
+    const double inverse = 1.0 / (r2 > 0.0 ? r : 1.0);
+    factor = r2 > 0.0 ? inverse : 0.0;
   }
 };
 
@@ -76,7 +79,8 @@ struct WendlandProfile
   Evaluate(double r2, double inverseSupport, double & phi, double & factor)
   {
     const double t = std::sqrt(r2) * inverseSupport;
-    const double s = t < 1.0 ? 1.0 - t : 0.0;
+    const double inside = 1.0 - t; // computed unconditionally, then selected: see BiharmonicProfile
+    const double s = t < 1.0 ? inside : 0.0;
     const double s3 = s * s * s;
     phi = s3 * s * (4.0 * t + 1.0);
     factor = -20.0 * inverseSupport * inverseSupport * s3; // d/dr (1-t)^4 (4t+1) = -20 t (1-t)^3 / a

@@ -24,8 +24,8 @@ struct RadialTermsInput
  * RBFInterpolant::EvaluateWithGradient) cusp_i += |lambda_ji| instead of the gradient term.
  * x[d][s] holds coordinate d of sample s (all RadialTermsBlockWidth lanes are computed; pad unused ones).
  * Outputs, overwritten: u[i * W + s], gradient[(i * D + k) * W + s], cusp[i * W + s] with W the block width.
- * Compiled for several instruction sets and chosen at load time (GCC target_clones), in a translation unit
- * that includes no Eigen, so no Eigen type changes layout between units. */
+ * Compiled for several instruction sets, one chosen per call by ActiveInstructionSet() (ffInstructionSet.h), in a
+ * translation unit that includes no Eigen, so no Eigen type changes layout between units. */
 void
 AccumulateRadialTermsBlock2D(const RadialTermsInput & input,
                              const double (&x)[2][RadialTermsBlockWidth],

@@ -1,14 +1,33 @@
 // The one translation unit with the N * m hot loop. No Eigen here: it is compiled for several instruction
-// sets (target_clones), and Eigen's fixed-size types change alignment with the instruction set, which would
-// break the one-definition rule against the rest of the library.
+// sets, and Eigen's fixed-size types change alignment with the instruction set, which would break the
+// one-definition rule against the rest of the library.
 #include "ffRadialTermsKernel.h"
+#include "ffInstructionSet.h"
 
 #include <cmath>
 
+// glibc's libmvec holds vector exp and log for every path (_ZGVbN2v_exp, _ZGVdN4v_exp, _ZGVeN8v_exp, ...), but
+// <math.h> declares them only under -ffast-math, which this loop must not have (it would drop the NaN and
+// signed-zero rules the certificate's bounds rely on). Declared here, the Gaussian and thin-plate loops vectorise
+// instead of calling the scalar function once per lane (libmvec's results are within 4 ulp).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
+extern "C"
+{
+  __attribute__((simd("notinbranch"))) double
+  exp(double) noexcept;
+  __attribute__((simd("notinbranch"))) double
+  log(double) noexcept;
+}
+#endif
+
+// One function per instruction set, chosen per call by ActiveInstructionSet() (not GCC's target_clones, whose
+// load-time choice cannot be overridden: each path must be measurable and testable on one machine).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#  define FOLDFREE_TARGET_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#  define FOLDFREE_HAS_X86_64_LEVELS 1
+#  define FOLDFREE_TARGET_V4 __attribute__((target("arch=x86-64-v4")))
+#  define FOLDFREE_TARGET_V3 __attribute__((target("arch=x86-64-v3")))
 #else
-#  define FOLDFREE_TARGET_CLONES
+#  define FOLDFREE_HAS_X86_64_LEVELS 0
 #endif
 
 namespace foldfree::detail
@@ -138,7 +157,7 @@ AccumulatePoint(const RadialTermsInput & input, const double (&x)[VDimension], d
   }
 }
 
-// The switch sits in each target_clones function itself (through these always-inline helpers): a lambda or any
+// The switch sits in each per-target function itself (through these always-inline helpers): a lambda or any
 // other out-of-line callee would be compiled once for the baseline instruction set, and the hot loop with it.
 template <int VDimension>
 inline __attribute__((always_inline)) void
@@ -175,46 +194,88 @@ DispatchPoint(const RadialTermsInput & input, const double (&x)[VDimension], dou
       return AccumulatePoint<VDimension, BiharmonicProfile>(input, x, u, g, cusp);
   }
 }
+
+// Each path: the kernel switch and its loops, inlined into a function compiled for that instruction set.
+#define FOLDFREE_RADIAL_TERMS_PATH(ATTRIBUTES, SUFFIX)                                                                 \
+  ATTRIBUTES void Block2D##SUFFIX(                                                                                     \
+    const RadialTermsInput & input, const double(&x)[2][W], double * u, double * g, double * cusp)                     \
+  {                                                                                                                    \
+    DispatchBlock<2>(input, x, u, g, cusp);                                                                            \
+  }                                                                                                                    \
+  ATTRIBUTES void Block3D##SUFFIX(                                                                                     \
+    const RadialTermsInput & input, const double(&x)[3][W], double * u, double * g, double * cusp)                     \
+  {                                                                                                                    \
+    DispatchBlock<3>(input, x, u, g, cusp);                                                                            \
+  }                                                                                                                    \
+  ATTRIBUTES void Point2D##SUFFIX(                                                                                     \
+    const RadialTermsInput & input, const double(&x)[2], double * u, double * g, double * cusp)                        \
+  {                                                                                                                    \
+    DispatchPoint<2>(input, x, u, g, cusp);                                                                            \
+  }                                                                                                                    \
+  ATTRIBUTES void Point3D##SUFFIX(                                                                                     \
+    const RadialTermsInput & input, const double(&x)[3], double * u, double * g, double * cusp)                        \
+  {                                                                                                                    \
+    DispatchPoint<3>(input, x, u, g, cusp);                                                                            \
+  }
+
+FOLDFREE_RADIAL_TERMS_PATH(, Baseline)
+#if FOLDFREE_HAS_X86_64_LEVELS
+FOLDFREE_RADIAL_TERMS_PATH(FOLDFREE_TARGET_V3, V3)
+FOLDFREE_RADIAL_TERMS_PATH(FOLDFREE_TARGET_V4, V4)
+#  define FOLDFREE_CALL_PATH(NAME, ...)                                                                                \
+    switch (ActiveInstructionSet())                                                                                    \
+    {                                                                                                                  \
+      case InstructionSet::X86_64_V4:                                                                                  \
+        return NAME##V4(__VA_ARGS__);                                                                                  \
+      case InstructionSet::X86_64_V3:                                                                                  \
+        return NAME##V3(__VA_ARGS__);                                                                                  \
+      case InstructionSet::Baseline:                                                                                   \
+      default:                                                                                                         \
+        return NAME##Baseline(__VA_ARGS__);                                                                            \
+    }
+#else
+#  define FOLDFREE_CALL_PATH(NAME, ...) return NAME##Baseline(__VA_ARGS__);
+#endif
 } // namespace
 
-FOLDFREE_TARGET_CLONES void
+void
 AccumulateRadialTermsBlock2D(const RadialTermsInput & input,
                              const double (&x)[2][RadialTermsBlockWidth],
                              double * u,
                              double * gradient,
                              double * cusp)
 {
-  DispatchBlock<2>(input, x, u, gradient, cusp);
+  FOLDFREE_CALL_PATH(Block2D, input, x, u, gradient, cusp)
 }
 
-FOLDFREE_TARGET_CLONES void
+void
 AccumulateRadialTermsBlock3D(const RadialTermsInput & input,
                              const double (&x)[3][RadialTermsBlockWidth],
                              double * u,
                              double * gradient,
                              double * cusp)
 {
-  DispatchBlock<3>(input, x, u, gradient, cusp);
+  FOLDFREE_CALL_PATH(Block3D, input, x, u, gradient, cusp)
 }
 
-FOLDFREE_TARGET_CLONES void
+void
 AccumulateRadialTermsPoint2D(const RadialTermsInput & input,
                              const double (&x)[2],
                              double * u,
                              double * gradient,
                              double * cusp)
 {
-  DispatchPoint<2>(input, x, u, gradient, cusp);
+  FOLDFREE_CALL_PATH(Point2D, input, x, u, gradient, cusp)
 }
 
-FOLDFREE_TARGET_CLONES void
+void
 AccumulateRadialTermsPoint3D(const RadialTermsInput & input,
                              const double (&x)[3],
                              double * u,
                              double * gradient,
                              double * cusp)
 {
-  DispatchPoint<3>(input, x, u, gradient, cusp);
+  FOLDFREE_CALL_PATH(Point3D, input, x, u, gradient, cusp)
 }
 
 } // namespace foldfree::detail

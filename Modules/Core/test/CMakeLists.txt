@@ -18,4 +18,5 @@ foldfree_add_gtest_driver(Core
     ffCompositeMapJSONGTest.cxx
     ffReportJSONGTest.cxx
     ffLandmarkGridDemoGTest.cxx
+    ffInstructionSetGTest.cxx
   LIBRARIES FoldFree::Core ZLIB::ZLIB)

@@ -50,7 +50,10 @@ ExpectFoldoverFreeAtEveryStep(const DeformationResult<VDimension> & result,
     }
     EXPECT_EQ(folded, 0) << what << ": step " << s + 1 << " folds " << folded << " samples";
   }
-  EXPECT_LT((positions - result.Positions).cwiseAbs().maxCoeff(), 1e-9) << what;
+  // The solver moves the samples through the block loop, this re-evaluation goes point by point: the two take
+  // different vector and scalar exp/log (glibc's libmvec and libm, each within 4 ulp), and each step's refit carries
+  // the landmarks' difference into the next step (1.5e-9 after the TPS swap's steps, 1e-11 of its extent).
+  EXPECT_LT((positions - result.Positions).cwiseAbs().maxCoeff(), 1e-8) << what;
   EXPECT_LT((logDeterminant - result.LogJacobianDeterminant).cwiseAbs().maxCoeff(), 1e-8) << what;
   return std::exp(logDeterminant.minCoeff());
 }
