@@ -626,9 +626,17 @@ PrintCase(const Case & c, const std::vector<Result> & results)
   {
     std::printf(" foldfree-dd / ITK TPS = %.2f", withDD->Seconds / itkResult->Seconds);
   }
-  if (itkResult && withoutDD)
+  if (itkResult)
   {
-    std::printf("%s foldfree / ITK TPS = %.2f", withDD ? "," : "", withoutDD->Seconds / itkResult->Seconds);
+    bool separate = withDD != nullptr;
+    for (const Result & r : results)
+    {
+      if (r.Method == MethodFoldFree)
+      {
+        std::printf("%s %s / ITK TPS = %.2f", separate ? "," : "", Label(r).c_str(), r.Seconds / itkResult->Seconds);
+        separate = true;
+      }
+    }
   }
   if (withDD && withoutDD && withoutDD->Iterations > 0)
   {
