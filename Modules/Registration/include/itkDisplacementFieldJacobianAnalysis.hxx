@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace itk
 {
@@ -109,6 +110,17 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::BeforeThrea
     }
   }
 
+  // The threads address the field, the mask and the outputs by one offset.
+  for (unsigned int i = 0; i < this->GetNumberOfIndexedOutputs(); ++i)
+  {
+    const OutputImageType * output = this->GetOutput(i);
+    if (output && output->GetBufferPointer() && output->GetBufferedRegion() != region)
+    {
+      itkExceptionMacro(<< "Output " << i << "'s buffered region " << output->GetBufferedRegion()
+                        << " is not the displacement field's region " << region);
+    }
+  }
+
   // M = Direction * diag(Spacing) maps index offsets to physical offsets.
   for (unsigned int r = 0; r < ImageDimension; ++r)
   {
@@ -201,21 +213,17 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::DynamicThre
 
   TotalProgressReporter progress(this, determinantImage->GetRequestedRegion().GetNumberOfPixels());
 
-  ImageRegionConstIterator<MaskImageType> maskIt;
-  if (mask)
+  // Every image here spans the field's largest region (EnlargeOutputRequestedRegion, BeforeThreadedGenerateData), so
+  // one offset addresses a voxel in all of them; the region is walked a row (index axis 0) at a time.
+  OutputPixelType * const determinants = determinantImage->GetBufferPointer();
+  OutputPixelType * const minima = minimumImage ? minimumImage->GetBufferPointer() : nullptr;
+  const typename MaskImageType::PixelType * const maskValues = mask ? mask->GetBufferPointer() : nullptr;
+
+  // One voxel. VInterior: every neighbour along every axis exists (no border test, no one-sided difference).
+  const auto visit = [&](auto interiorTag, OffsetValueType offset, const IndexType & index)
   {
-    maskIt = ImageRegionConstIterator<MaskImageType>(mask, outputRegionForThread);
-  }
-  for (ImageRegionIteratorWithIndex<OutputImageType> it(determinantImage, outputRegionForThread); !it.IsAtEnd();
-       ++it, progress.CompletedPixel())
-  {
-    const bool inStatistics = mask ? (maskIt.Get() != 0) : true;
-    if (mask)
-    {
-      ++maskIt;
-    }
-    const IndexType index = it.GetIndex();
-    const OffsetValueType offset = field->ComputeOffset(index);
+    constexpr bool VInterior = decltype(interiorTag)::value;
+    const bool inStatistics = maskValues ? (maskValues[offset] != 0) : true;
     const RealVectorType u0 = load(offset);
 
     std::array<bool, ImageDimension> hasPrevious{};
@@ -229,8 +237,8 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::DynamicThre
     }
     for (unsigned int k = 0; k < ImageDimension; ++k)
     {
-      hasPrevious[k] = index[k] > first[k];
-      hasNext[k] = index[k] + 1 < first[k] + static_cast<IndexValueType>(size[k]);
+      hasPrevious[k] = VInterior || index[k] > first[k];
+      hasNext[k] = VInterior || index[k] + 1 < first[k] + static_cast<IndexValueType>(size[k]);
       // du along index axis k; phi's difference is the same plus M e_k, added below.
       forward[k] = hasNext[k] ? load(offset + offsetTable[k]) - u0 : RealVectorType(0.0);
       backward[k] = hasPrevious[k] ? u0 - load(offset - offsetTable[k]) : RealVectorType(0.0);
@@ -249,7 +257,7 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::DynamicThre
       }
     }
     const RealType centralDeterminant = Determinant(dPhi) / detM;
-    it.Set(static_cast<OutputPixelType>(centralDeterminant));
+    determinants[offset] = static_cast<OutputPixelType>(centralDeterminant);
 
     // Liu et al. 2024, digital diffeomorphism: corner stencils J_{s_1..s_N}; bit k of s set = backward along k.
     RealType stencilMinimum = NumericTraits<RealType>::max();
@@ -262,7 +270,7 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::DynamicThre
       {
         const bool backwardAlongK = ((s >> k) & 1u) != 0;
         // An axis of length 1 has neither neighbour: the field is taken as constant along it.
-        if (size[k] > 1 && !(backwardAlongK ? hasPrevious[k] : hasNext[k]))
+        if (!VInterior && size[k] > 1 && !(backwardAlongK ? hasPrevious[k] : hasNext[k]))
         {
           valid = false;
           break;
@@ -286,8 +294,9 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::DynamicThre
     for (unsigned int c = 0; c < m_CentralStencils.size(); ++c)
     {
       const CentralStencil & stencil = m_CentralStencils[c];
-      const bool valid = (c == 0) ? std::all_of(hasPrevious.begin(), hasPrevious.end(), [](bool b) { return b; })
-                                  : std::all_of(hasNext.begin(), hasNext.end(), [](bool b) { return b; });
+      const bool valid =
+        VInterior || ((c == 0) ? std::all_of(hasPrevious.begin(), hasPrevious.end(), [](bool b) { return b; })
+                               : std::all_of(hasNext.begin(), hasNext.end(), [](bool b) { return b; }));
       if (!valid)
       {
         continue;
@@ -311,9 +320,9 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::DynamicThre
       voxelNegativeVolume += std::max(-det, 0.0) * std::abs(stencil.UndeformedDeterminant) / 6.0;
     }
 
-    if (minimumImage)
+    if (minima)
     {
-      minimumImage->SetPixel(index, static_cast<OutputPixelType>(stencilMinimum));
+      minima[offset] = static_cast<OutputPixelType>(stencilMinimum);
     }
     if (!finite)
     {
@@ -330,6 +339,41 @@ DisplacementFieldJacobianAnalysis<TDisplacementField, TOutputImage>::DynamicThre
       // Both decompositions of every cell are tested, so each covers the cell once: half the sum.
       nonDiffeomorphicVolume += 0.5 * voxelNegativeVolume;
     }
+  };
+
+  const IndexType regionStart = outputRegionForThread.GetIndex();
+  const auto regionSize = outputRegionForThread.GetSize();
+  const SizeValueType rowLength = regionSize[0];
+  const SizeValueType numberOfRows = rowLength > 0 ? outputRegionForThread.GetNumberOfPixels() / rowLength : 0;
+  const IndexValueType firstInterior = first[0] + 1;
+  const IndexValueType endInterior = first[0] + static_cast<IndexValueType>(size[0]) - 1;
+  for (SizeValueType row = 0; row < numberOfRows; ++row)
+  {
+    IndexType index = regionStart;
+    SizeValueType rest = row;
+    bool rowInterior = true;
+    for (unsigned int k = 1; k < ImageDimension; ++k)
+    {
+      index[k] = regionStart[k] + static_cast<IndexValueType>(rest % regionSize[k]);
+      rest /= regionSize[k];
+      rowInterior =
+        rowInterior && index[k] > first[k] && index[k] + 1 < first[k] + static_cast<IndexValueType>(size[k]);
+    }
+    const OffsetValueType rowOffset = field->ComputeOffset(index);
+    for (SizeValueType x = 0; x < rowLength; ++x)
+    {
+      index[0] = regionStart[0] + static_cast<IndexValueType>(x);
+      const OffsetValueType offset = rowOffset + static_cast<OffsetValueType>(x);
+      if (rowInterior && index[0] >= firstInterior && index[0] < endInterior)
+      {
+        visit(std::true_type{}, offset, index);
+      }
+      else
+      {
+        visit(std::false_type{}, offset, index);
+      }
+    }
+    progress.Completed(rowLength);
   }
 
   const std::lock_guard<std::mutex> lock(m_Mutex);
