@@ -184,6 +184,10 @@ TEST(InstructionSet, NamesTheCPU)
   const std::vector<InstructionSet> sets = foldfree::SupportedInstructionSets();
   const bool v3 = std::find(sets.begin(), sets.end(), InstructionSet::X86_64_V3) != sets.end();
   const bool avx2 = std::find(flags.begin(), flags.end(), "avx2") != flags.end();
-  EXPECT_EQ(v3, avx2);
+  // x86-64-v3 needs AVX2 (and FMA, BMI2, MOVBE, ...; a virtual machine may hide one of those, so not the converse).
+  if (v3)
+  {
+    EXPECT_TRUE(avx2);
+  }
 }
 } // namespace
