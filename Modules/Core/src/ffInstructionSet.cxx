@@ -36,6 +36,41 @@ CPURuns(InstructionSet set)
 #endif
 }
 
+/** What follows the colon on /proc/cpuinfo's first line that begins with `key` (the first CPU's), without the blanks
+ * before it; empty where there is no such line. */
+std::string
+CPUInfoValue(const std::string & key)
+{
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line))
+  {
+    if (line.rfind(key, 0) == 0)
+    {
+      const auto value = line.find_first_not_of(" \t", line.find(':') + 1);
+      return line.find(':') == std::string::npos || value == std::string::npos ? std::string() : line.substr(value);
+    }
+  }
+  return {};
+}
+
+/** Throws InputError, `what` first, when the CPU or the build has no path for `set`. */
+void
+RequireRunnable(InstructionSet set, const std::string & what)
+{
+  if (CPURuns(set))
+  {
+    return;
+  }
+  std::string runs;
+  for (const InstructionSet supported : SupportedInstructionSets())
+  {
+    runs += (runs.empty() ? "" : ", ") + InstructionSetName(supported);
+  }
+  throw InputError(what + "instruction set " + InstructionSetName(set) +
+                   ": this CPU or build has no such path (it runs " + runs + ")");
+}
+
 // -1: not chosen yet; otherwise the InstructionSet's value.
 std::atomic<int> chosen{ -1 };
 std::mutex choosing;
@@ -94,16 +129,7 @@ SupportedInstructionSets()
 void
 SetInstructionSet(InstructionSet set)
 {
-  if (!CPURuns(set))
-  {
-    std::string runs;
-    for (const InstructionSet supported : SupportedInstructionSets())
-    {
-      runs += (runs.empty() ? "" : ", ") + InstructionSetName(supported);
-    }
-    throw InputError("instruction set " + InstructionSetName(set) + ": this CPU or build has no such path (it runs " +
-                     runs + ")");
-  }
+  RequireRunnable(set, "");
   chosen.store(int(set), std::memory_order_relaxed);
 }
 
@@ -119,23 +145,10 @@ ActiveInstructionSet()
   if (chosen.load(std::memory_order_relaxed) < 0)
   {
     const char * const forced = std::getenv("FOLDFREE_INSTRUCTION_SET");
-    if (forced && *forced)
-    {
-      try
-      {
-        SetInstructionSet(ParseInstructionSet(forced, "FOLDFREE_INSTRUCTION_SET"));
-      }
-      catch (const InputError & error)
-      {
-        const std::string message = error.what();
-        throw InputError(message.rfind("FOLDFREE_INSTRUCTION_SET", 0) == 0 ? message
-                                                                           : "FOLDFREE_INSTRUCTION_SET: " + message);
-      }
-    }
-    else
-    {
-      chosen.store(int(SupportedInstructionSets().back()), std::memory_order_relaxed);
-    }
+    const InstructionSet picked =
+      forced && *forced ? ParseInstructionSet(forced, "FOLDFREE_INSTRUCTION_SET") : SupportedInstructionSets().back();
+    RequireRunnable(picked, "FOLDFREE_INSTRUCTION_SET: ");
+    chosen.store(int(picked), std::memory_order_relaxed);
   }
   return InstructionSet(chosen.load(std::memory_order_relaxed));
 }
@@ -143,40 +156,22 @@ ActiveInstructionSet()
 std::string
 CPUModelName()
 {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpuinfo, line))
-  {
-    if (line.rfind("model name", 0) == 0)
-    {
-      const auto colon = line.find(':');
-      return colon == std::string::npos ? std::string() : line.substr(line.find_first_not_of(" \t", colon + 1));
-    }
-  }
-  return {};
+  return CPUInfoValue("model name");
 }
 
 std::vector<std::string>
 CPUInstructionSetFlags()
 {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line;
+  std::istringstream words(CPUInfoValue("flags"));
+  const std::vector<std::string> flags{ std::istream_iterator<std::string>(words),
+                                        std::istream_iterator<std::string>() };
   std::vector<std::string> found;
-  while (std::getline(cpuinfo, line))
+  for (const char * wanted :
+       { "sse4_2", "avx", "avx2", "fma", "bmi2", "avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl" })
   {
-    if (line.rfind("flags", 0) == 0)
+    if (std::find(flags.begin(), flags.end(), wanted) != flags.end())
     {
-      std::istringstream words(line.substr(line.find(':') + 1));
-      std::vector<std::string> flags{ std::istream_iterator<std::string>(words), std::istream_iterator<std::string>() };
-      for (const char * wanted :
-           { "sse4_2", "avx", "avx2", "fma", "bmi2", "avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl" })
-      {
-        if (std::find(flags.begin(), flags.end(), wanted) != flags.end())
-        {
-          found.emplace_back(wanted);
-        }
-      }
-      break;
+      found.emplace_back(wanted);
     }
   }
   return found;

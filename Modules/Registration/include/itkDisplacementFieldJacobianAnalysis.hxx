@@ -4,7 +4,6 @@
 #include "itkDisplacementFieldJacobianAnalysis.h"
 
 #include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIteratorWithIndex.h"
 #include "itkTotalProgressReporter.h"
 
 #include <algorithm>
