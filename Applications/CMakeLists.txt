@@ -20,7 +20,9 @@ if(FOLDFREE_MODULE_Registration)
 endif()
 # isosurface reads images with ITK and hands them to the Visualization module.
 if(FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration)
-  target_sources(FoldFreeApplications PRIVATE src/ffIsosurfaceCommand.cxx src/ffWarpSnapshots.cxx)
+  target_sources(FoldFreeApplications PRIVATE src/ffIsosurfaceCommand.cxx src/ffWarpSnapshots.cxx
+    src/ffQCReportSupport.cxx
+    src/ffQCReportPages.cxx)
   target_link_libraries(FoldFreeApplications PUBLIC FoldFree::Visualization)
   target_compile_definitions(FoldFreeApplications PUBLIC FOLDFREE_HAS_VISUALIZATION)
 endif()

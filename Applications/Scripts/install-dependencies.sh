@@ -15,8 +15,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # Registration (ITK 5.2; FFTW and the GDCM tools keep ITK's CMake configuration quiet and complete)
   libinsighttoolkit5-dev libfftw3-dev libgdcm-tools
-  # Visualization (VTK 9.1) and headless rendering
-  libvtk9-dev xvfb xauth
+  # Visualization (VTK 9.1) and headless rendering; Chromium opens the --qc-report pages in the tests
+  # (Testing/QCReport/check-qc-report.py: --headless --dump-dom and --screenshot)
+  libvtk9-dev xvfb xauth chromium
   # TetMesh, Sparse (OpenVDB's CMake module needs Boost.Iostreams, which libopenvdb-dev does not pull in)
   libtet1.5-dev libopenvdb-dev libboost-iostreams-dev
   # Parameterization, ShapeDeformation, MeshProcessing helpers

@@ -28,6 +28,8 @@ fi
 # transform.h5 is the exact map as an ITK transform file (itk::FoldoverFreeRBFTransform; foldfree transform-points and
 # jacobian read it); displacement-transform.h5 the field as an itk::DisplacementFieldTransform, which 3D Slicer and
 # antsApplyTransforms load as they are.
+# report.html is the page to look at first (open it in any browser): the verdict, the figures of report.json, slices
+# through every landmark before and after (flicker), det J in colour, the det J histogram and a 3-D view.
 # --force: this folder belongs to the script; re-running replaces its own earlier results.
 # --kernel gaussian:30: on this swap the written 1 mm field passes the strict finite-difference test with it (0 of
 # 7.1 M voxels); the default biharmonic kernel has a cone point at every landmark, where 79 voxels fail it even with
@@ -43,6 +45,7 @@ fi
   --transform "${output}/transform.h5" \
   --displacement-transform "${output}/displacement-transform.h5" \
   --report "${output}/report.json" \
+  --qc-report "${output}/report.html" \
   --snapshots "${output}/snapshots" \
   --force
 echo "outputs in ${output}/"

@@ -29,6 +29,8 @@ struct WarpSettings
   /** The grid of a .vdb --moving file (default: its first grid). */
   std::string Grid;
   std::string Snapshots;
+  /** The self-contained HTML page of the run (3-D dense warps). */
+  std::string QCReport;
   double SnapshotThreshold{ std::numeric_limits<double>::quiet_NaN() };
   std::string Kernel{ "biharmonic" };
   std::string Interpolation{ "linear" };

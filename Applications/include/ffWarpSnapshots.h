@@ -4,6 +4,7 @@
 #include "ffPointMatrix.h"
 #include "ffVolumeSurface.h"
 
+
 #include <limits>
 #include <string>
 #include <vector>
@@ -28,8 +29,9 @@ CheckSnapshotFolder(const std::string & directory, bool overwrite);
 
 /** The pictures of a warp, staged in `staged`: `slice-{axial,coronal,sagittal}.png` (the warped image in grey, det J
  * in colour, folded voxels highlighted, the landmarks where they landed as crosses, through the centre of the
- * landmarks) and `surface-{left,superior}.png` (the isosurface of the warped image coloured by det J, fixed camera
- * presets so that pictures of two warps line up). Returns the paths written. */
+ * landmarks) and `surface-{left,superior}.png` (where the map expands and compresses: the isosurfaces det J = 1.1, red,
+ * and 0.9, blue, inside the warped image's isosurface drawn translucent; fixed camera presets so that pictures of two
+ * warps line up). Returns the paths written. */
 std::vector<std::string>
 WriteWarpSnapshots(const std::string & directory,
                    const ScalarVolume & warped,

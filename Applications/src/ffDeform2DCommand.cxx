@@ -14,6 +14,10 @@
 #include "ffReportJSON.h"
 #include "ffSurfaceIO.h"
 #include "ffVersion.h"
+#ifdef FOLDFREE_HAS_VISUALIZATION
+#  include "ffMeshQCReport.h"
+#  include "ffQCReportSupport.h"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -35,6 +39,7 @@ struct Deform2DSettings
   std::string Constraints;
   std::string Output;
   std::string Report;
+  std::string QCReport;
   std::string PNG;
   double Step{ 8.0 };
   std::string Bound{ "rotation-stretch" };
@@ -186,6 +191,111 @@ WriteDeform2DPicture(StagedOutputs & staged,
   WriteMeshOverlayPNG(staged.Stage(path), path, view, result.Positions, result.Triangles, content);
 }
 
+/** The --qc-report page: verdict, summary, constraint table, the mesh before and after (over the image and the
+ * deformed image for --image), the histogram of each triangle's area ratio. */
+void
+WriteDeform2DQCReport(const Deform2DSettings & settings,
+                      const Deform2DDomain & domain,
+                      const PlanarDeformationResult & deformation,
+                      const PlanarImage * warped,
+                      nlohmann::json & report,
+                      StagedOutputs & staged)
+{
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if (settings.QCReport.empty())
+  {
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const ShapeDeformationResult & result = deformation.Deformation;
+  QCReport page("deform2d", "FoldFree deform2d: " + domain.Path);
+  const std::string unit = report.value(nlohmann::json::json_pointer("/solve/unit"), std::string());
+  AddSolveSummary(
+    page,
+    report,
+    unit,
+    { { "/vertices", "Input vertices", "" },
+      { "/triangles", "Triangles", "" },
+      { "/added_vertices", "Steiner vertices added", "" },
+      { "/bound", "Local step bound", "" },
+      { "/local_global_iterations", "Local/global iterations", "" },
+      { "/finishing_iterations", "RBF finishing iterations", "" },
+      { "/baselines/arap/flipped_triangles", "ARAP: flipped triangles", "" },
+      { "/baselines/eigenvalue_clamping/flipped_triangles", "Eigenvalue clamping: flipped triangles", "" },
+      { "/seconds/solve", "Time: solve", "s" },
+      { "/seconds/warp", "Time: warp", "s" },
+      { "/inputs/image", "Image", "" },
+      { "/inputs/mesh", "Mesh", "" },
+      { "/inputs/shape", "Shape", "" },
+      { "/inputs/constraints", "Constraints file", "" } });
+  const Eigen::MatrixXd from = RowsAt(result.RestVertices, deformation.ConstraintVertices);
+  const Eigen::MatrixXd reached = RowsAt(result.Positions, deformation.ConstraintVertices);
+  page.BeginSection("Constraints", "Each constrained point: where it was, its target, where it ended.");
+  AddConstraintTable(page,
+                     VertexNames(deformation.ConstraintVertices),
+                     from,
+                     deformation.Targets,
+                     reached,
+                     ReportResiduals(report),
+                     unit);
+  // One frame for both pictures: the image's pixels, or the box of the rest and the deformed mesh.
+  OverlayView view;
+  OverlayContent before;
+  OverlayContent after;
+  if (warped != nullptr && domain.Image)
+  {
+    const auto size = warped->GetLargestPossibleRegion().GetSize();
+    view.Width = int(size[0]);
+    view.Height = int(size[1]);
+    before.Background = GreyBytes(domain.Image.GetPointer());
+    after.Background = GreyBytes(warped);
+  }
+  else
+  {
+    const Eigen::RowVector2d low =
+      result.RestVertices.colwise().minCoeff().cwiseMin(result.Positions.colwise().minCoeff());
+    const Eigen::RowVector2d high =
+      result.RestVertices.colwise().maxCoeff().cwiseMax(result.Positions.colwise().maxCoeff());
+    const double extent = std::max((high - low).maxCoeff(), 1e-12) * 1.05;
+    view.Width = view.Height = 800;
+    view.Origin = 0.5 * (low + high) - Eigen::RowVector2d::Constant(0.5 * extent);
+    view.Scale = 799.0 / extent;
+    view.FlipY = true;
+  }
+  before.ConstraintPositions = from;
+  before.Targets = deformation.Targets;
+  after.ConstraintPositions = reached;
+  after.Targets = deformation.Targets;
+  QCView pair;
+  pair.Title = "the mesh before and after (flipped triangles red; constraints blue, targets red rings)";
+  pair.Before = EncodePNG(RasterizeMeshOverlay(settings.QCReport, view, result.RestVertices, result.Triangles, before),
+                          view.Width,
+                          view.Height,
+                          3);
+  pair.After = EncodePNG(RasterizeMeshOverlay(settings.QCReport, view, result.Positions, result.Triangles, after),
+                         view.Width,
+                         view.Height,
+                         3);
+  page.BeginSection("Before and after");
+  page.AddViews(domain.Image ? "over the input image and the deformed image" : "", { pair }, nullptr);
+  Eigen::VectorXd ratios(result.Triangles.rows());
+  for (Eigen::Index t = 0; t < result.Triangles.rows(); ++t)
+  {
+    auto area = [&](const PointMatrix<2> & p)
+    {
+      const Eigen::RowVector2d a = p.row(result.Triangles(t, 1)) - p.row(result.Triangles(t, 0));
+      const Eigen::RowVector2d b = p.row(result.Triangles(t, 2)) - p.row(result.Triangles(t, 0));
+      return 0.5 * (a.x() * b.y() - a.y() * b.x());
+    };
+    ratios[t] = area(result.Positions) / area(result.RestVertices);
+  }
+  AddValueHistogram(page, ratios, "Deformed / rest area of every triangle", "area ratio", 0.0, "flipped below 0");
+  WriteQCReport(page, settings.QCReport, report, start, staged);
+#else
+  (void)settings, (void)domain, (void)deformation, (void)warped, (void)report, (void)staged;
+#endif
+}
+
 void
 PrintDeform2DSummary(std::ostream & out, const Deform2DSettings & settings, const PlanarDeformationResult & deformation)
 {
@@ -202,7 +312,10 @@ PrintDeform2DSummary(std::ostream & out, const Deform2DSettings & settings, cons
         << deformation.Baselines->EigenvalueClamping.FlippedTriangles << "\n";
   }
   PrintWrittenFiles(out,
-                    { { "deformed", settings.Output }, { "picture", settings.PNG }, { "report", settings.Report } });
+                    { { "deformed", settings.Output },
+                      { "picture", settings.PNG },
+                      { "report", settings.Report },
+                      { "QC report", settings.QCReport } });
 }
 
 nlohmann::json
@@ -229,9 +342,13 @@ Deform2D(const Deform2DSettings & settings, std::ostream & out, std::ostream & e
       CheckOutputPath(path, settings.Force, option);
     }
   }
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  CheckQCReportPath(settings.QCReport, settings.Force);
+#endif
   const std::string inputPath =
     !settings.Mesh.empty() ? settings.Mesh : (settings.Image.empty() ? settings.Shape : settings.Image);
-  CheckDistinctPaths({ inputPath, settings.Constraints }, { settings.Output, settings.PNG, settings.Report });
+  CheckDistinctPaths({ inputPath, settings.Constraints },
+                     { settings.Output, settings.PNG, settings.Report, settings.QCReport });
   PlanarDeformationSettings deformation;
   deformation.Options = SolverOptions(settings);
   deformation.Tolerance = settings.Tolerance;
@@ -275,6 +392,7 @@ Deform2D(const Deform2DSettings & settings, std::ostream & out, std::ostream & e
   {
     report["seconds"]["baselines"] = result.BaselineSeconds;
   }
+  WriteDeform2DQCReport(settings, domain, result, warped.GetPointer(), report, staged);
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
@@ -318,6 +436,12 @@ RunDeform2DCommand(const std::vector<std::string> & args, std::ostream & out, st
                  settings.Report,
                  "JSON report (schema foldfree-report/1): solve, constraints, quality, distortion, baselines (with "
                  "--compare-baselines), timings");
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  app.add_option("--qc-report",
+                 settings.QCReport,
+                 QCReportHelp("the constraint table, the mesh before and after (over the image and the deformed image "
+                              "for --image; flicker or side by side) and the histogram of each triangle's area ratio"));
+#endif
   app.add_option("--png", settings.PNG, "Picture of the deformed mesh and the constraints (over the output image)");
   app.add_option("--step", settings.Step, "Grid step (--image) or largest triangle edge (--shape), in pixels")
     ->capture_default_str()

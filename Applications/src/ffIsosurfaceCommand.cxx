@@ -13,7 +13,10 @@
 #include "ffSurfaceChecks.h"
 #include "ffSurfaceIO.h"
 #include "ffSurfaceRendering.h"
+#include "ffMeshQCReport.h"
+#include "ffQCReportSupport.h"
 #include "ffVersion.h"
+#include "ffVolumeQCReport.h"
 #include "ffVolumeSurface.h"
 
 #include <CLI/CLI.hpp>
@@ -48,6 +51,7 @@ struct IsosurfaceCommandSettings
   std::string Size{ "800x600" };
   std::string Range;
   std::string Report;
+  std::string QCReport;
   bool Force{ false };
 };
 
@@ -164,12 +168,93 @@ PrintIsosurfaceSummary(const IsosurfaceCommandSettings & settings,
   {
     out << "  report  '" << settings.Report << "'\n";
   }
+  if (!settings.QCReport.empty())
+  {
+    out << "  QC report '" << settings.QCReport << "'\n";
+  }
 }
 
 nlohmann::json
 OptionalPath(const std::string & path)
 {
   return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+}
+
+/** The --qc-report page: the verdict (a surface that is not a closed manifold, intersects itself or, coloured by det J,
+ * has vertices at det J <= 0 says so), the checks, renders, the colour-by histogram and slices through its minimum. */
+void
+WriteIsosurfaceQCReport(const IsosurfaceCommandSettings & settings,
+                        const ScalarVolume & volume,
+                        const ScalarVolume & colour,
+                        const IsosurfaceAnalysis & analysis,
+                        nlohmann::json & report,
+                        StagedOutputs & staged)
+{
+  if (settings.QCReport.empty())
+  {
+    return;
+  }
+  const auto start = Clock::now();
+  QCReport page("isosurface", "FoldFree isosurface: " + settings.Image);
+  const SurfaceCheckReport & check = analysis.Check;
+  const long below = analysis.Scalars.size() > 0 ? long((analysis.Scalars.array() <= 0.0).count()) : 0;
+  const std::string shape = std::to_string(check.Components) + " component(s), Euler characteristic " +
+                            std::to_string(check.EulerCharacteristic);
+  if (!check.Closed || check.NonManifoldEdges > 0 || check.SelfIntersectingPairs > 0)
+  {
+    page.SetVerdict(false,
+                    "FAILED: the surface is not a closed manifold without self-intersections (" +
+                      std::to_string(check.BoundaryEdges) + " boundary edges, " +
+                      std::to_string(check.NonManifoldEdges) + " non-manifold edges, " +
+                      std::to_string(check.SelfIntersectingPairs) + " self-intersecting pairs); " + shape);
+  }
+  else if (below > 0)
+  {
+    page.SetVerdict(false,
+                    "FOLDS: " + std::to_string(below) + " vertices where '" + settings.ColorBy + "' <= 0; " + shape);
+  }
+  else
+  {
+    page.SetVerdict(true, "Closed manifold surface without self-intersections: " + shape);
+  }
+  AddSummaryFromReport(page,
+                       report,
+                       { { "/components", "Components", "" },
+                         { "/euler_characteristic", "Euler characteristic", "" },
+                         { "/closed", "Closed", "" },
+                         { "/consistently_oriented", "Consistently oriented", "" },
+                         { "/boundary_edges", "Boundary edges", "" },
+                         { "/non_manifold_edges", "Non-manifold edges", "" },
+                         { "/self_intersecting_pairs", "Self-intersecting triangle pairs", "" },
+                         { "/degenerate_triangles", "Degenerate triangles", "" },
+                         { "/vertices", "Vertices", "" },
+                         { "/triangles", "Triangles", "" },
+                         { "/enclosed_volume", "Enclosed volume", "mm^3" },
+                         { "/label", "Label", "" },
+                         { "/threshold", "Threshold", "" },
+                         { "/color_by/min", "Colour-by value: smallest at a vertex", "" },
+                         { "/color_by/max", "Colour-by value: largest at a vertex", "" },
+                         { "/color_by/vertices_at_or_below_0", "Vertices with colour-by value <= 0", "" },
+                         { "/seconds/total", "Time: total before this page", "s" },
+                         { "/inputs/image", "Image", "" },
+                         { "/inputs/color_by", "Colour by", "" },
+                         { "/version", "FoldFree version", "" } });
+  page.BeginSection("The surface");
+  SurfaceRenderingOptions options;
+  options.ScalarTitle = settings.ColorBy.empty() ? "" : std::filesystem::path(settings.ColorBy).stem().stem().string();
+  if (!settings.Range.empty())
+  {
+    std::tie(options.ScalarMinimum, options.ScalarMaximum) = ParseRange(settings.Range);
+  }
+  AddSurfaceRenders(page, { RenderedSurface{ analysis.Surface, analysis.Scalars } }, "the surface", options);
+  if (analysis.Scalars.size() > 0)
+  {
+    AddValueHistogram(
+      page, analysis.Scalars, "'" + settings.ColorBy + "' at the surface's vertices", "value", 0.0, "0");
+    const VolumeQCOptions slices;
+    AddSmallestJacobianSlices(page, nullptr, &volume, colour, VolumeQCLandmarks{}, slices);
+  }
+  WriteQCReport(page, settings.QCReport, report, start, staged);
 }
 
 int
@@ -226,6 +311,7 @@ RunIsosurface(const IsosurfaceCommandSettings & settings, std::ostream & out)
                         { "checks", analysis.CheckSeconds },
                         { "render", renderSeconds },
                         { "total", SecondsSince(start) } };
+  WriteIsosurfaceQCReport(settings, volume, colour, analysis, report, staged);
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
@@ -272,6 +358,11 @@ AddIsosurfaceOptions(CLI::App & app, IsosurfaceCommandSettings & settings)
                  settings.Report,
                  "JSON report: components, euler_characteristic, non_manifold_edges, self_intersecting_pairs, "
                  "triangles, ...");
+  app.add_option("--qc-report",
+                 settings.QCReport,
+                 QCReportHelp("the surface checks, renders from the front and the left (needs an X display), and with "
+                              "--color-by the histogram of its values at the vertices and slices through its smallest "
+                              "value"));
   app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
 }
 
@@ -288,8 +379,9 @@ CheckIsosurfaceFiles(const IsosurfaceCommandSettings & settings)
       CheckOutputPath(path, settings.Force, option);
     }
   }
+  CheckQCReportPath(settings.QCReport, settings.Force);
   CheckDistinctPaths({ settings.Image, settings.ColorBy, settings.Landmarks },
-                     { settings.Output, settings.PNG, settings.Report });
+                     { settings.Output, settings.PNG, settings.Report, settings.QCReport });
   if (!settings.Slices.empty())
   {
     if (!std::filesystem::is_directory(settings.Slices))

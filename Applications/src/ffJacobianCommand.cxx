@@ -8,6 +8,11 @@
 #include "ffInputError.h"
 #include "ffReportJSON.h"
 #include "ffVersion.h"
+#ifdef FOLDFREE_HAS_VISUALIZATION
+#  include "ffQCReportPages.h"
+#  include "ffQCReportSupport.h"
+#  include "ffScalarVolumeFromImage.h"
+#endif
 
 #include "itkDisplacementFieldJacobianAnalysis.h"
 
@@ -37,6 +42,7 @@ struct JacobianSettings
   std::string DigitalImage;
   std::string Mask;
   std::string Report;
+  std::string QCReport;
   bool Force{ false };
   bool Quiet{ false };
 };
@@ -369,6 +375,32 @@ PrintJacobianSummary(std::ostream & out,
   listed(analytic ? "det J image (analytic)" : "det J image", settings.Jacobian);
   listed("digital-diffeomorphism image", settings.DigitalImage);
   listed("report", settings.Report);
+  listed("QC report", settings.QCReport);
+}
+
+/** The page of --qc-report (3-D), built from the JSON report; records its path, size and time there. */
+template <unsigned int VDimension>
+void
+WriteJacobianQCReportOf(const JacobianSettings & settings,
+                        const JacobianInput<VDimension> & input,
+                        const JacobianMeasurement<VDimension> & measurement,
+                        nlohmann::json & report,
+                        StagedOutputs & staged)
+{
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if constexpr (VDimension == 3)
+  {
+    if (!settings.QCReport.empty())
+    {
+      const auto start = Clock::now();
+      const auto * determinant = input.AnalyticDeterminant ? input.AnalyticDeterminant.GetPointer()
+                                                           : measurement.Analysis->GetJacobianDeterminantImage();
+      WriteJacobianQCReport(settings.QCReport, report, start, ScalarVolumeFromImage(determinant), staged);
+      return;
+    }
+  }
+#endif
+  (void)settings, (void)input, (void)measurement, (void)report, (void)staged;
 }
 
 template <unsigned int VDimension>
@@ -378,6 +410,11 @@ RunJacobian(const JacobianSettings & settings,
             std::ostream & out,
             std::ostream & err)
 {
+  if (!settings.QCReport.empty() && VDimension != 3)
+  {
+    throw InputError("--qc-report: the page is drawn of 3-D fields; '" + settings.Field + "' is " +
+                     std::to_string(VDimension) + "-D");
+  }
   const auto start = Clock::now();
   StagedOutputs staged;
   const JacobianMeasurement<VDimension> measurement = MeasureJacobian<VDimension>(settings, input, err);
@@ -397,6 +434,7 @@ RunJacobian(const JacobianSettings & settings,
   nlohmann::json report = JacobianReport<VDimension>(settings, input, measurement);
   report["seconds"]["write"] = SecondsSince(writeStart);
   report["seconds"]["total"] = SecondsSince(start);
+  WriteJacobianQCReportOf<VDimension>(settings, input, measurement, report, staged);
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
@@ -467,6 +505,14 @@ AddJacobianOptions(CLI::App & app, JacobianSettings & settings)
                  "Restrict the statistics (not the images) to the non-zero voxels of this scalar image on the field's "
                  "grid");
   app.add_option("-r,--report", settings.Report, "JSON report with every figure printed, the grid and the outputs");
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  app.add_option(
+    "--qc-report",
+    settings.QCReport,
+    QCReportHelp("slices through the smallest det J (whole field of view, L/R, A/P, S/I at the sides), the "
+                 "det J histogram and a 3-D view of where the field expands and compresses (3-D fields; "
+                 "the 3-D view needs an X display)"));
+#endif
   app.add_flag("-f,--force", settings.Force, "Overwrite existing output files");
   app.add_flag("-q,--quiet", settings.Quiet, "No progress bar");
 }
@@ -519,8 +565,11 @@ RunJacobianCommand(const std::vector<std::string> & args, std::ostream & out, st
       checkOutput(settings.Jacobian, "--jacobian", true);
       checkOutput(settings.DigitalImage, "--digital-image", true);
       checkOutput(settings.Report, "--report", false);
+#ifdef FOLDFREE_HAS_VISUALIZATION
+      CheckQCReportPath(settings.QCReport, settings.Force);
+#endif
       CheckDistinctPaths({ settings.Field, settings.Mask, settings.Reference },
-                         { settings.Jacobian, settings.DigitalImage, settings.Report });
+                         { settings.Jacobian, settings.DigitalImage, settings.Report, settings.QCReport });
 
       const TransformInputKind kind = DetectTransformInputKind(settings.Field, "--field");
       if (kind != TransformInputKind::DisplacementField && settings.Reference.empty())

@@ -62,6 +62,7 @@ CheckSparseWarpSettings(const WarpSettings & settings)
          "--inverse-displacement-field",
          "write the map with --transform and invert points with foldfree transform-points --inverse");
   refuse(settings.Snapshots, "--snapshots", "convert the result to an image first");
+  refuse(settings.QCReport, "--qc-report", "convert the result to an image first");
   refuse(settings.DisplacementTransform,
          "--displacement-transform",
          "a sparse grid has no dense field; write the exact map with --transform T.h5");

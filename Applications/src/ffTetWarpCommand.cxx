@@ -12,17 +12,23 @@
 #include "ffTetrahedralMeshIO.h"
 #include "ffTetrahedralMeshWarp.h"
 #include "ffVersion.h"
+#ifdef FOLDFREE_HAS_VISUALIZATION
+#  include "ffMeshQCReport.h"
+#  include "ffQCReportSupport.h"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -49,6 +55,7 @@ struct TetWarpSettings
   std::string Tetrahedralization;
   std::string OneShotOutput;
   std::string Report;
+  std::string QCReport;
   // The thin-plate spline, not warp's biharmonic: see itk::FoldoverFreeLandmarkWarpMeshFilter.
   std::string Kernel{ "tps" };
   double Tolerance{ 0.0 };
@@ -220,6 +227,112 @@ TetWarpReport(const TetWarpSettings & settings,
   return report;
 }
 
+/** Per boundary triangle, the smallest volume ratio of the tetrahedra it is a face of (interfaces have two). */
+Eigen::VectorXd
+BoundaryFaceVolumeRatios(const TetrahedralMesh & mesh, const TriangleSurface & boundary, const Eigen::VectorXd & ratios)
+{
+  std::map<std::array<int, 3>, double> faces;
+  for (Eigen::Index t = 0; t < mesh.Tetrahedra.rows(); ++t)
+  {
+    for (int skip = 0; skip < 4; ++skip)
+    {
+      std::array<int, 3> face{};
+      for (int c = 0, k = 0; c < 4; ++c)
+      {
+        if (c != skip)
+        {
+          face[std::size_t(k++)] = mesh.Tetrahedra(t, c);
+        }
+      }
+      std::sort(face.begin(), face.end());
+      const auto [at, inserted] = faces.emplace(face, ratios[t]);
+      if (!inserted)
+      {
+        at->second = std::min(at->second, ratios[t]);
+      }
+    }
+  }
+  Eigen::VectorXd values(boundary.Triangles.rows());
+  for (Eigen::Index f = 0; f < boundary.Triangles.rows(); ++f)
+  {
+    std::array<int, 3> face{ boundary.Triangles(f, 0), boundary.Triangles(f, 1), boundary.Triangles(f, 2) };
+    std::sort(face.begin(), face.end());
+    const auto found = faces.find(face);
+    values[f] = found == faces.end() ? std::nan("") : found->second;
+  }
+  return values;
+}
+
+/** The --qc-report page: verdict, summary, constraint table, the boundary before and after coloured by the volume
+ * ratio of its tetrahedra, the histogram of every tetrahedron's volume ratio. */
+void
+WriteTetWarpQCReport(const TetWarpSettings & settings,
+                     const TetrahedralMesh & mesh,
+                     const LandmarkPairs & landmarks,
+                     const TetrahedralMeshWarpResult & result,
+                     nlohmann::json & report,
+                     StagedOutputs & staged)
+{
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if (settings.QCReport.empty())
+  {
+    return;
+  }
+  const auto start = Clock::now();
+  QCReport page("tetwarp", "FoldFree tetwarp: " + (settings.Meshes.empty() ? settings.LabelImage : settings.Meshes[0]));
+  const std::string unit = report.value(nlohmann::json::json_pointer("/solve/unit"), std::string());
+  AddSolveSummary(page,
+                  report,
+                  unit,
+                  { { "/mesh/vertices", "Vertices", "" },
+                    { "/mesh/tetrahedra", "Tetrahedra", "" },
+                    { "/mesh/regions", "Regions", "" },
+                    { "/min_volume_ratio", "Smallest volume ratio", "" },
+                    { "/max_volume_ratio", "Largest volume ratio", "" },
+                    { "/boundary_self_intersecting_pairs", "Boundary self-intersecting triangle pairs", "" },
+                    { "/limited_steps", "Steps shortened by the per-tetrahedron check", "" },
+                    { "/step_halvings", "Halvings", "" },
+                    { "/baselines/one_shot/quality/folded", "One-shot spline: inverted tetrahedra", "" },
+                    { "/seconds/tetrahedralize", "Time: TetGen", "s" },
+                    { "/seconds/deform", "Time: deformation", "s" } });
+  page.BeginSection("Landmarks", "Where each fixed landmark is, where it must go, where the map sends it.");
+  const PointMatrix<3> reached = result.Deformed.Deformation.Map.TransformPoints(landmarks.Fixed);
+  AddConstraintTable(page,
+                     result.Constraints.Residuals.size() == landmarks.Labels.size() ? landmarks.Labels
+                                                                                    : std::vector<std::string>{},
+                     landmarks.Fixed,
+                     landmarks.Moving,
+                     reached,
+                     ReportResiduals(report),
+                     unit);
+  page.BeginSection("The mesh before and after",
+                    "Its boundary and region interfaces, each triangle coloured by the smallest deformed/original "
+                    "volume ratio of the tetrahedra it bounds (magenta: inverted).");
+  TriangleSurface before;
+  before.Vertices = mesh.Vertices;
+  before.Triangles = result.Boundary.Triangles;
+  TriangleSurface after = before;
+  after.Vertices = result.Deformed.Deformation.Positions;
+  const Eigen::VectorXd faceRatios = BoundaryFaceVolumeRatios(mesh, before, result.Deformed.VolumeRatios);
+  QCColourBar bar;
+  bar.Title = "volume ratio";
+  AddFaceValueRenders(page,
+                      { before, after },
+                      { Eigen::VectorXd::Ones(faceRatios.size()), faceRatios },
+                      { "before (left)", "after (right)" },
+                      bar);
+  AddValueHistogram(page,
+                    result.Deformed.VolumeRatios,
+                    "Volume ratio of every tetrahedron",
+                    "deformed / original volume",
+                    0.0,
+                    "inverted below 0");
+  WriteQCReport(page, settings.QCReport, report, start, staged);
+#else
+  (void)settings, (void)mesh, (void)landmarks, (void)result, (void)report, (void)staged;
+#endif
+}
+
 void
 PrintTetWarpSummary(const TetWarpSettings & settings,
                     const TetrahedralMeshWarpResult & result,
@@ -251,7 +364,8 @@ PrintTetWarpSummary(const TetWarpSettings & settings,
                                      { "boundary surfaces ", settings.Surfaces },
                                      { "tetrahedralization", settings.Tetrahedralization },
                                      { "one-shot mesh     ", settings.OneShotOutput },
-                                     { "report            ", settings.Report } })
+                                     { "report            ", settings.Report },
+                                     { "QC report         ", settings.QCReport } })
   {
     if (!path.empty())
     {
@@ -320,6 +434,7 @@ RunTetWarp(const TetWarpSettings & settings, std::ostream & out, std::ostream & 
                         { "one_shot", result.OneShotSeconds },
                         { "write", SecondsSince(writeStart) },
                         { "total", SecondsSince(start) } };
+  WriteTetWarpQCReport(settings, mesh, landmarks, result, report, staged);
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
@@ -400,6 +515,13 @@ AddTetWarpOptions(CLI::App & app, TetWarpSettings & settings)
                  ".obj, .off)");
   app.add_option("--tetrahedralization", settings.Tetrahedralization, "The undeformed mesh (.vtu), e.g. TetGen's");
   app.add_option("-r,--report", settings.Report, "JSON report: mesh, iterations, residuals, volume ratios, timings");
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  app.add_option("--qc-report",
+                 settings.QCReport,
+                 QCReportHelp("the landmark table, renders of the boundary before and after coloured by each "
+                              "tetrahedron's volume ratio (needs an X display, xvfb-run -a) and the volume-ratio "
+                              "histogram"));
+#endif
   app.add_option("-k,--kernel", settings.Kernel, "tps, biharmonic, gaussian:SIGMA or wendland:RADIUS")
     ->capture_default_str();
   app
@@ -535,12 +657,10 @@ ResolveLandmarkOptions(CLI::App & app,
 void
 CheckTetWarpFiles(const TetWarpSettings & settings)
 {
-  const std::vector<std::string> outputs{
-    settings.Output, settings.Surfaces, settings.Tetrahedralization, settings.OneShotOutput, settings.Report
-  };
-  const std::vector<std::string> options{
-    "--output", "--surfaces", "--tetrahedralization", "--one-shot-output", "--report"
-  };
+  const std::vector<std::string> outputs{ settings.Output,        settings.Surfaces, settings.Tetrahedralization,
+                                          settings.OneShotOutput, settings.Report,   settings.QCReport };
+  const std::vector<std::string> options{ "--output",          "--surfaces", "--tetrahedralization",
+                                          "--one-shot-output", "--report",   "--qc-report" };
   for (std::size_t k = 0; k < outputs.size(); ++k)
   {
     if (!outputs[k].empty())
@@ -553,6 +673,13 @@ CheckTetWarpFiles(const TetWarpSettings & settings)
     const std::string & path = outputs[k];
     if (path.empty() || options[k] == "--report")
     {
+      continue;
+    }
+    if (options[k] == "--qc-report")
+    {
+#ifdef FOLDFREE_HAS_VISUALIZATION
+      CheckQCReportPath(path, settings.Force);
+#endif
       continue;
     }
     const std::string type = LowerCaseExtension(path);

@@ -15,6 +15,10 @@
 #include "ffTextureFiles.h"
 #include "ffTexturedSurfaceRendering.h"
 #include "ffVersion.h"
+#ifdef FOLDFREE_HAS_VISUALIZATION
+#  include "ffMeshQCReport.h"
+#  include "ffQCReportSupport.h"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -37,6 +41,7 @@ struct TexMapSettings
   std::string Render;
   std::vector<double> View;
   std::string Report;
+  std::string QCReport;
   std::string Boundary{ "circle" };
   std::string Kernel{ "tps" };
   double Tolerance{ 1e-4 };
@@ -85,6 +90,13 @@ AddTexMapOptions(CLI::App & app, TexMapSettings & settings)
                  "JSON report (Documentation/foldfree-report.schema.json): solve, constraints (residuals), quality "
                  "(folded triangles), stretch_l2, stretch_linf, added_vertices, timings; baselines with "
                  "--compare-baselines");
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  app.add_option("--qc-report",
+                 settings.QCReport,
+                 QCReportHelp("the constraint table, the parameterization with the constraints and their targets, "
+                              "the mesh coloured by each triangle's uv area ratio (needs an X display) and the ratio's "
+                              "histogram"));
+#endif
   app.add_option("--boundary", settings.Boundary, "Initial convex domain of the outer boundary: circle or square")
     ->capture_default_str()
     ->check(CLI::IsMember({ "circle", "square" }));
@@ -140,9 +152,16 @@ CheckTexMapFiles(const TexMapSettings & settings, const std::string & material)
       CheckOutputPath(path, settings.Force, option);
     }
   }
-  CheckDistinctPaths(
-    { settings.Mesh, settings.Constraints, settings.Texture },
-    { settings.Output, settings.PNG, settings.Render, settings.Report, settings.Texture.empty() ? "" : material });
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  CheckQCReportPath(settings.QCReport, settings.Force);
+#endif
+  CheckDistinctPaths({ settings.Mesh, settings.Constraints, settings.Texture },
+                     { settings.Output,
+                       settings.PNG,
+                       settings.Render,
+                       settings.Report,
+                       settings.QCReport,
+                       settings.Texture.empty() ? "" : material });
   // The texture and the display are checked before any work, so a bad one leaves nothing behind.
   TextureImage texture;
   if (!settings.Texture.empty())
@@ -222,6 +241,105 @@ WriteTexMapOutputs(const TexMapSettings & settings,
   }
 }
 
+/** Per triangle, its uv area over its surface area, relative to the whole mesh's (1: kept up to scale; <= 0 flipped).
+ */
+Eigen::VectorXd
+TriangleAreaRatios(const ReparameterizationResult & map)
+{
+  const Eigen::Index count = map.Triangles.rows();
+  Eigen::VectorXd uvArea(count);
+  Eigen::VectorXd area(count);
+  for (Eigen::Index t = 0; t < count; ++t)
+  {
+    const Eigen::RowVector2d a = map.UV.row(map.Triangles(t, 1)) - map.UV.row(map.Triangles(t, 0));
+    const Eigen::RowVector2d b = map.UV.row(map.Triangles(t, 2)) - map.UV.row(map.Triangles(t, 0));
+    uvArea[t] = 0.5 * (a.x() * b.y() - a.y() * b.x());
+    const Eigen::Vector3d p =
+      (map.Vertices.row(map.Triangles(t, 1)) - map.Vertices.row(map.Triangles(t, 0))).transpose();
+    const Eigen::Vector3d q =
+      (map.Vertices.row(map.Triangles(t, 2)) - map.Vertices.row(map.Triangles(t, 0))).transpose();
+    area[t] = 0.5 * p.cross(q).norm();
+  }
+  const double scale = area.sum() / std::max(uvArea.sum(), 1e-300);
+  return (uvArea.array() * scale / area.array().max(1e-300)).matrix();
+}
+
+/** The --qc-report page: verdict, summary, constraint table, the parameterization with the constraints and their
+ * targets, the mesh coloured by each triangle's area ratio, the ratio's histogram. */
+void
+WriteTexMapQCReport(const TexMapSettings & settings,
+                    const TextureConstraints & constraints,
+                    const TextureMapResult & result,
+                    nlohmann::json & report,
+                    StagedOutputs & staged)
+{
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if (settings.QCReport.empty())
+  {
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  QCReport page("texmap", "FoldFree texmap: " + settings.Mesh);
+  AddSolveSummary(
+    page,
+    report,
+    "uv",
+    { { "/vertices", "Input vertices", "" },
+      { "/triangles", "Input triangles", "" },
+      { "/boundary_loops", "Boundary loops", "" },
+      { "/added_vertices", "Steiner vertices added", "" },
+      { "/subdivision_rounds", "Subdivision rounds", "" },
+      { "/stretch_l2", "Stretch L2", "" },
+      { "/stretch_linf", "Stretch Linf", "" },
+      { "/baselines/one_shot_rbf/flipped_triangles", "One-shot RBF: flipped triangles", "" },
+      { "/baselines/constrained_harmonic/flipped_triangles", "Constrained harmonic: flipped triangles", "" },
+      { "/seconds/embedding", "Time: embedding", "s" },
+      { "/seconds/solve", "Time: solve", "s" },
+      { "/inputs/mesh", "Mesh", "" },
+      { "/inputs/constraints", "Constraints", "" } });
+  const ReparameterizationResult & map = result.Map;
+  const Eigen::MatrixXd reached = RowsAt(map.UV, constraints.Vertices);
+  page.BeginSection("Constraints", "Each constrained vertex: its surface position, its uv target, where it ended.");
+  AddConstraintTable(page,
+                     VertexNames(constraints.Vertices),
+                     RowsAt(map.Vertices, constraints.Vertices),
+                     constraints.Targets,
+                     reached,
+                     ReportResiduals(report),
+                     "");
+  page.BeginSection("The parameterization",
+                    "Texture space, v up: the triangles (flipped ones red), the constraints "
+                    "where they ended (blue dots) and their targets (red rings).");
+  OverlayContent content;
+  content.ConstraintPositions = reached;
+  content.Targets = constraints.Targets;
+  content.Frame.resize(4, 2);
+  content.Frame << 0, 0, 1, 0, 1, 1, 0, 1;
+  const OverlayView view = OverlayView::FitTextureCoordinates(map.UV, 900);
+  page.AddPicture(
+    "uv",
+    EncodePNG(
+      RasterizeMeshOverlay(settings.QCReport, view, map.UV, map.Triangles, content), view.Width, view.Height, 3),
+    nullptr);
+  const Eigen::VectorXd ratios = TriangleAreaRatios(map);
+  TriangleSurface surface;
+  surface.Vertices = map.Vertices;
+  surface.Triangles = map.Triangles;
+  QCColourBar bar;
+  bar.Title = "uv area ratio";
+  AddFaceValueRenders(page, { surface }, { ratios }, { "the mesh" }, bar);
+  AddValueHistogram(page,
+                    ratios,
+                    "uv area / surface area of every triangle, relative to the whole mesh's",
+                    "area ratio",
+                    0.0,
+                    "flipped below 0");
+  WriteQCReport(page, settings.QCReport, report, start, staged);
+#else
+  (void)settings, (void)constraints, (void)result, (void)report, (void)staged;
+#endif
+}
+
 void
 PrintTexMapSummary(const TextureMapResult & result, std::size_t constraints, std::ostream & out)
 {
@@ -292,6 +410,7 @@ RunTexMap(const TexMapSettings & settings, std::ostream & out, std::ostream & er
                         { "solve", result.SolveSeconds },
                         { "baselines", result.BaselineSeconds },
                         { "total", SecondsSince(start) } };
+  WriteTexMapQCReport(settings, constraints, result, report, staged);
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
@@ -303,7 +422,8 @@ RunTexMap(const TexMapSettings & settings, std::ostream & out, std::ostream & er
                       { "material", settings.Texture.empty() ? std::string() : material },
                       { "picture", settings.PNG },
                       { "textured render", settings.Render },
-                      { "report", settings.Report } });
+                      { "report", settings.Report },
+                      { "QC report", settings.QCReport } });
   if (!result.Map.Converged)
   {
     err << "foldfree texmap: the constraints were not all reached (largest residual " << result.Map.Residual

@@ -20,6 +20,8 @@
 #endif
 #ifdef FOLDFREE_HAS_VISUALIZATION
 #  include "ffScalarVolumeFromImage.h"
+#  include "ffQCReportPages.h"
+#  include "ffQCReportSupport.h"
 #  include "ffWarpSnapshots.h"
 #endif
 
@@ -303,7 +305,8 @@ PrintWarpSummary(std::ostream & out,
     { "transform", settings.Transform },
     { "displacement transform", settings.DisplacementTransform },
     { "inverse displacement transform", settings.InverseDisplacementTransform },
-    { "report", settings.Report }
+    { "report", settings.Report },
+    { "QC report", settings.QCReport }
   };
   for (const std::string & snapshot : snapshots)
   {
@@ -338,6 +341,55 @@ WriteSnapshotsOf(const WarpSettings & settings,
 #endif
   (void)settings, (void)result, (void)landmarks, (void)staged;
   return {};
+}
+
+/** The page of --qc-report (3-D, Visualization module), built from the JSON report; records its path, size and time
+ * there. */
+template <unsigned int VDimension>
+void
+WriteQCReportOf(const WarpSettings & settings,
+                nlohmann::json & report,
+                const itk::Image<float, VDimension> * moving,
+                const LandmarkImageWarpResult<VDimension> & result,
+                const WarpLandmarks<VDimension> & landmarks,
+                StagedOutputs & staged)
+{
+#ifdef FOLDFREE_HAS_VISUALIZATION
+  if constexpr (VDimension == 3)
+  {
+    if (!settings.QCReport.empty())
+    {
+      const auto start = Clock::now();
+      VolumeQCLandmarks points;
+      const auto count = static_cast<Eigen::Index>(landmarks.Fixed.size());
+      points.Fixed.resize(count, 3);
+      points.Moving.resize(count, 3);
+      points.Reached.resize(count, 3);
+      for (Eigen::Index l = 0; l < count; ++l)
+      {
+        const auto reached = result.Filter->GetTransform()->TransformPoint(landmarks.Fixed[std::size_t(l)]);
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          points.Fixed(l, d) = landmarks.Fixed[std::size_t(l)][d];
+          points.Moving(l, d) = landmarks.Target[std::size_t(l)][d];
+          points.Reached(l, d) = reached[d];
+        }
+      }
+      points.Residuals = ReportResiduals(report);
+      points.Labels = result.Labels;
+      WriteWarpQCReport(settings.QCReport,
+                        report,
+                        start,
+                        ScalarVolumeFromImage(moving),
+                        ScalarVolumeFromImage(result.Filter->GetOutput()),
+                        ScalarVolumeFromImage(result.Filter->GetJacobianDeterminantImage()),
+                        points,
+                        staged);
+      return;
+    }
+  }
+#endif
+  (void)settings, (void)report, (void)moving, (void)result, (void)landmarks, (void)staged;
 }
 
 /** Non-zero, with the reason on `err`, when the written field folds or a landmark was not reached. */
@@ -419,6 +471,7 @@ RunWarp(const WarpSettings & settings,
     report["outputs"]["snapshots"] = snapshots;
   }
   report["seconds"]["total"] = SecondsSince(start);
+  WriteQCReportOf<VDimension>(settings, report, moving.GetPointer(), result, landmarks, staged);
   if (!settings.Report.empty())
   {
     WriteText(staged.Stage(settings.Report), report.dump(2) + "\n", settings.Report);
@@ -507,10 +560,19 @@ AddWarpOptions(CLI::App & app, WarpSettings & settings)
     settings.Snapshots,
     "Write pictures of the result into this existing folder (3-D): slice-{axial,coronal,sagittal}.png (the "
     "warped image, det J in colour, folded voxels highlighted, the landmarks) and "
-    "surface-{left,superior}.png (its isosurface coloured by det J); needs an X display (xvfb-run -a)");
-  app.add_option("--snapshot-threshold",
-                 settings.SnapshotThreshold,
-                 "Isosurface value for the surface pictures (default: the mean of the non-zero voxels)");
+    "surface-{left,superior}.png (where the map expands and compresses: det J = 1.1 and 0.9 isosurfaces "
+    "inside the image's isosurface, translucent); needs an X display (xvfb-run -a)");
+  app.add_option("--qc-report",
+                 settings.QCReport,
+                 QCReportHelp("the landmark table, slices through each landmark and through the smallest det J "
+                              "before/after the map (flicker or side by side) with det J in colour and L/R, A/P, S/I "
+                              "at the sides, the det J histogram and a 3-D view of where the map expands and "
+                              "compresses (3-D images; the 3-D view needs an X display, xvfb-run -a)"));
+  app.add_option(
+    "--snapshot-threshold",
+    settings.SnapshotThreshold,
+    "Isosurface value of the translucent context surface in the surface pictures (default: the mean of the "
+    "non-zero voxels)");
 #endif
   app.add_option("-r,--report",
                  settings.Report,
@@ -604,6 +666,7 @@ CheckWarpOutputs(const WarpSettings & settings)
   {
     CheckSnapshotFolder(settings.Snapshots, settings.Force);
   }
+  CheckQCReportPath(settings.QCReport, settings.Force);
 #endif
   CheckDistinctPaths(
     { settings.Moving, settings.Reference, settings.Landmarks, settings.FixedLandmarks, settings.MovingLandmarks },
@@ -614,7 +677,8 @@ CheckWarpOutputs(const WarpSettings & settings)
       settings.Transform,
       settings.DisplacementTransform,
       settings.InverseDisplacementTransform,
-      settings.Report });
+      settings.Report,
+      settings.QCReport });
 
   const bool sparse = LowerCaseExtension(settings.Moving) == ".vdb";
   if (!settings.Grid.empty() && !sparse)
@@ -676,6 +740,11 @@ RunDenseWarp(const WarpSettings & settings,
     throw InputError("--snapshots: pictures are drawn of 3-D warps; '" + settings.Moving + "' is " +
                      std::to_string(moving.Dimension) + "-D");
   }
+  if (!settings.QCReport.empty() && moving.Dimension != 3)
+  {
+    throw InputError("--qc-report: the page is drawn of 3-D warps; '" + settings.Moving + "' is " +
+                     std::to_string(moving.Dimension) + "-D");
+  }
   const ImageInformation reference =
     settings.Reference.empty() ? moving : ReadImageInformation(settings.Reference, "--reference");
   if (reference.Dimension != moving.Dimension)
@@ -711,7 +780,8 @@ WarpReportEnvelope(const WarpSettings & settings, const std::string & fixedSourc
                         { "jacobian", PathOrNull(settings.Jacobian) },
                         { "transform", PathOrNull(settings.Transform) },
                         { "displacement_transform", PathOrNull(settings.DisplacementTransform) },
-                        { "inverse_displacement_transform", PathOrNull(settings.InverseDisplacementTransform) } };
+                        { "inverse_displacement_transform", PathOrNull(settings.InverseDisplacementTransform) },
+                        { "qc_report", PathOrNull(settings.QCReport) } };
   report["interpolation"] = settings.Interpolation;
   return report;
 }

@@ -2,6 +2,7 @@
 
 #include "ffInputError.h"
 #include "ffSurfaceRendering.h"
+#include "ffVolumeQCReport.h"
 
 #include <cmath>
 #include <filesystem>
@@ -78,20 +79,21 @@ WriteWarpSnapshots(const std::string & directory,
     }
     threshold = count > 0 ? sum / double(count) : 0.5;
   }
-  RenderedSurface surface;
-  surface.Surface = ExtractIsosurface(warped, threshold);
-  surface.Scalars = SampleVolume(jacobian, surface.Surface.Vertices, 1.0);
+  // The structure the map moved, not the skin: the det J = 1.1 and 0.9 isosurfaces inside the image's isosurface,
+  // drawn translucent for context.
+  RenderedSurface context;
+  context.Surface = ExtractIsosurface(warped, threshold);
+  context.Opacity = 0.2;
+  std::vector<RenderedSurface> surfaces = DeformationSurfaces(jacobian, 0.1, nullptr);
+  surfaces.push_back(context);
   const std::pair<CameraPreset, const char *> views[] = { { CameraPreset::Left, "surface-left.png" },
                                                           { CameraPreset::Superior, "surface-superior.png" } };
   for (const auto & [camera, name] : views)
   {
     SurfaceRenderingOptions rendering;
     rendering.Camera = camera;
-    rendering.ScalarMinimum = options.JacobianMinimum;
-    rendering.ScalarMaximum = options.JacobianMaximum;
-    rendering.ScalarTitle = "det J";
     const std::string path = (folder / name).string();
-    RenderSurfacesToPNG({ surface }, rendering, staged.Stage(path));
+    RenderSurfacesToPNG(surfaces, rendering, staged.Stage(path));
     written.push_back(path);
   }
   return written;

@@ -37,6 +37,20 @@ if(FOLDFREE_MODULE_ShapeDeformation AND FOLDFREE_MODULE_Visualization AND FOLDFR
     SOURCES ffMagnifyCommandGTest.cxx
     LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
 endif()
+# --qc-report of every command, opened in headless Chromium by Testing/QCReport/check-qc-report.py (the renders need an
+# X display). Chromium is Debian's, installed by the install script; without it the tests fail and say so.
+if(FOLDFREE_MODULE_Visualization AND FOLDFREE_MODULE_Registration AND FOLDFREE_MODULE_TetMesh
+   AND FOLDFREE_MODULE_Parameterization AND FOLDFREE_MODULE_ShapeDeformation)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  find_program(FOLDFREE_CHROMIUM chromium)
+  foldfree_add_gtest_driver(Applications NAME QCReport NEEDS_DISPLAY
+    SOURCES ffQCReportGTest.cxx
+    LIBRARIES FoldFreeApplications nlohmann_json::nlohmann_json)
+  target_compile_definitions(FoldFreeApplicationsQCReportGTestDriver PRIVATE
+    FOLDFREE_CHROMIUM="${FOLDFREE_CHROMIUM}"
+    FOLDFREE_PYTHON="${Python3_EXECUTABLE}"
+    FOLDFREE_QC_CHECKER="${PROJECT_SOURCE_DIR}/Testing/QCReport/check-qc-report.py")
+endif()
 if(FOLDFREE_MODULE_TetMesh)
   foldfree_add_gtest_driver(Applications NAME TetWarp
     SOURCES ffTetWarpCommandGTest.cxx
@@ -74,7 +88,27 @@ if(FOLDFREE_MODULE_Registration)
   # It writes pictures through xvfb-run (see the script): one xvfb-run at a time.
   set_tests_properties(foldfree.MainJobColin27 PROPERTIES
     PASS_REGULAR_EXPRESSION "converged after [0-9]+ iterations.*folded voxels 0.*outputs in"
-    LABELS "Applications;e2e;slow" RESOURCE_LOCK xvfb)
+    LABELS "Applications;e2e;slow" RESOURCE_LOCK xvfb FIXTURES_SETUP MainJob)
+  # The main job's page, as a user opens it: headless Chromium, no network, its figures equal report.json's.
+  if(FOLDFREE_MODULE_Visualization)
+    find_package(Python3 COMPONENTS Interpreter REQUIRED)
+    find_program(FOLDFREE_CHROMIUM chromium)
+    add_test(NAME foldfree.MainJobQCReport
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/Testing/QCReport/check-qc-report.py ${FOLDFREE_CHROMIUM}
+              ${PROJECT_BINARY_DIR}/Testing/Temporary/MainJobColin27/report.html
+              ${PROJECT_BINARY_DIR}/Testing/Temporary/MainJobColin27/report.json --expect good --min-images 99
+              --screenshot ${PROJECT_BINARY_DIR}/Testing/Temporary/MainJobColin27/report-screenshot.png)
+    set_tests_properties(foldfree.MainJobQCReport PROPERTIES
+      FIXTURES_REQUIRED MainJob PASS_REGULAR_EXPRESSION "; 0 findings" LABELS "Applications;e2e;slow")
+    # The checker itself must catch what it is there to catch: a page with a remote style sheet and picture.
+    add_test(NAME foldfree.QCReportCheckerCatchesNetworkRequests
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/Testing/QCReport/check-qc-report.py ${FOLDFREE_CHROMIUM}
+              ${PROJECT_SOURCE_DIR}/Testing/QCReport/remote-resources.html
+              ${PROJECT_SOURCE_DIR}/Testing/QCReport/remote-resources.json --expect good)
+    set_tests_properties(foldfree.QCReportCheckerCatchesNetworkRequests PROPERTIES
+      PASS_REGULAR_EXPRESSION "the page made a network request: https://fonts.example.org/.*the page made a network request: http://images.example.org/landmark.png"
+      LABELS "Applications;e2e")
+  endif()
 endif()
 
 # Hostile input from outside the process (Testing/Probe): every case must exit 1 or 2, name the culprit and leave the

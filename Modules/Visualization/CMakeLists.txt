@@ -17,7 +17,10 @@ add_library(FoldFreeVisualization
   src/ffSliceImage.cxx
   src/ffMeshOverlayPNG.cxx
   src/ffFaceValuePictures.cxx
-  src/ffIsosurfaceAnalysis.cxx)
+  src/ffIsosurfaceAnalysis.cxx
+  src/ffQCReport.cxx
+  src/ffVolumeQCReport.cxx
+  src/ffMeshQCReport.cxx)
 add_library(FoldFree::Visualization ALIAS FoldFreeVisualization)
 target_include_directories(FoldFreeVisualization PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(FoldFreeVisualization
@@ -29,6 +32,7 @@ target_link_libraries(FoldFreeVisualization
     VTK::FiltersCore
     VTK::IOGeometry
     VTK::ImagingCore
+    VTK::IOCore
     VTK::IOImage
     VTK::IOPLY
     VTK::IOXML

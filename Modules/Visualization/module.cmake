@@ -3,7 +3,8 @@ foldfree_module(Visualization
 surfaces of volumes in physical LPS space (flying edges), and the checks that make a fold visible as numbers:
 connected components, Euler characteristic, boundary and non-manifold edges, orientation, self-intersecting
 triangle pairs and intersections between surfaces; offscreen PNG pictures of surfaces coloured by a scalar (det J)
-and PNG slices of volumes with an overlay and landmarks."
+and PNG slices of volumes with an overlay and landmarks; the self-contained HTML quality-control page of a run
+(--qc-report)."
   DEPENDS Core
   EXTERNAL VTK
   COMPONENTS_VTK
@@ -13,6 +14,7 @@ and PNG slices of volumes with an overlay and landmarks."
     FiltersCore
     FiltersGeneral
     ImagingCore
+    IOCore
     IOGeometry
     IOImage
     IOPLY

@@ -2,7 +2,8 @@
 # the private header src/ffTrianglePairIntersection.h.
 foldfree_add_gtest_driver(Visualization
   SOURCES ffSurfaceIOGTest.cxx ffSurfaceChecksGTest.cxx ffVolumeSurfaceGTest.cxx ffIsosurfaceAnalysisGTest.cxx
-  LIBRARIES FoldFree::Visualization)
+          ffQCReportGTest.cxx
+  LIBRARIES FoldFree::Visualization VTK::IOImage VTK::CommonDataModel)
 target_include_directories(FoldFreeVisualizationGTestDriver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 
 # The rendering tests need an X server for the offscreen OpenGL window: they run under `xvfb-run -a` where it is
