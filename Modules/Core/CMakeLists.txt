@@ -15,6 +15,7 @@ add_library(FoldFreeCore
   src/ffCompositeMapJSON.cxx
   src/ffCompositeMapParameters.cxx
   src/ffDigitalDiffeomorphism.cxx
+  src/ffSimplePoint.cxx
   src/ffLandmarkGridDemo.cxx
   src/ffCoreInstantiation2D.cxx
   src/ffCoreInstantiation3D.cxx)

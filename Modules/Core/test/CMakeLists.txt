@@ -3,6 +3,7 @@ foldfree_add_gtest_driver(Core
   SLOW "^CellCertificate[.]HardCases|^FoldoverFreeDeformation[.]RandomCases"
   SOURCES
     ffRadialKernelGTest.cxx
+    ffSimplePointGTest.cxx
     ffRBFInterpolantGTest.cxx
     ffConstraintValidationGTest.cxx
     ffStepLengthGTest.cxx
