@@ -16,6 +16,7 @@ add_library(FoldFreeCore
   src/ffCompositeMapParameters.cxx
   src/ffDigitalDiffeomorphism.cxx
   src/ffSimplePoint.cxx
+  src/ffTopologyPreservingRelabel.cxx
   src/ffLandmarkGridDemo.cxx
   src/ffCoreInstantiation2D.cxx
   src/ffCoreInstantiation3D.cxx)

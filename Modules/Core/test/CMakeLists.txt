@@ -4,6 +4,7 @@ foldfree_add_gtest_driver(Core
   SOURCES
     ffRadialKernelGTest.cxx
     ffSimplePointGTest.cxx
+    ffTopologyPreservingRelabelGTest.cxx
     ffRBFInterpolantGTest.cxx
     ffConstraintValidationGTest.cxx
     ffStepLengthGTest.cxx

@@ -1,9 +1,12 @@
-// Simple points against the definition, not the characterisation: the 3x3x3 neighbourhood is placed in a 5x5x5 box
-// of complement, and a voxel is simple when taking it out of the set leaves the set's number of 26-components, the
-// complement's number of 6-components and the Euler characteristic of the union of the set's closed unit cubes (which
-// has the topology of the 26-connected set) all unchanged (Kong & Rosenfeld 1989: together they fix the numbers of
-// components, cavities and tunnels). Nothing here shares code with ffSimplePoint.cxx.
+// Simple points against the definition, not the characterisation (ffDigitalTopologyTesting.h measures it by brute
+// force): the 3x3x3 neighbourhood is placed in a box of complement, and a voxel is simple when taking it out of the set
+// leaves the set's number of 26-components, the complement's number of 6-components and the Euler characteristic of the
+// union of the set's closed unit cubes (which has the topology of the 26-connected set) all unchanged (Kong & Rosenfeld
+// 1989: together they fix the numbers of components, cavities and tunnels). Nothing here shares code with
+// ffSimplePoint.cxx.
 #include "ffSimplePoint.h"
+
+#include "ffDigitalTopologyTesting.h"
 
 #include <gtest/gtest.h>
 
@@ -17,131 +20,22 @@
 namespace
 {
 
-constexpr int N = 5;
-
-using Box = std::array<bool, N * N * N>;
-
-int
-At(int x, int y, int z)
-{
-  return x + N * (y + N * z);
-}
-
-int
-Components(const Box & box, bool value, bool faceOnly)
-{
-  std::array<bool, N * N * N> seen{};
-  int components = 0;
-  for (int start = 0; start < N * N * N; ++start)
-  {
-    if (box[std::size_t(start)] != value || seen[std::size_t(start)])
-    {
-      continue;
-    }
-    ++components;
-    std::vector<int> stack{ start };
-    seen[std::size_t(start)] = true;
-    while (!stack.empty())
-    {
-      const int v = stack.back();
-      stack.pop_back();
-      const int x = v % N;
-      const int y = (v / N) % N;
-      const int z = v / (N * N);
-      for (int dz = -1; dz <= 1; ++dz)
-      {
-        for (int dy = -1; dy <= 1; ++dy)
-        {
-          for (int dx = -1; dx <= 1; ++dx)
-          {
-            const int steps = std::abs(dx) + std::abs(dy) + std::abs(dz);
-            if (steps == 0 || (faceOnly && steps != 1))
-            {
-              continue;
-            }
-            const int a = x + dx;
-            const int b = y + dy;
-            const int c = z + dz;
-            if (a < 0 || b < 0 || c < 0 || a >= N || b >= N || c >= N)
-            {
-              continue;
-            }
-            const int w = At(a, b, c);
-            if (box[std::size_t(w)] == value && !seen[std::size_t(w)])
-            {
-              seen[std::size_t(w)] = true;
-              stack.push_back(w);
-            }
-          }
-        }
-      }
-    }
-  }
-  return components;
-}
-
-/** V - E + F - C of the union of the closed unit cubes of the set's voxels (lattice points 0..N). */
-int
-EulerCharacteristic(const Box & box)
-{
-  constexpr int M = N + 1;
-  std::vector<bool> vertex(M * M * M), face(3 * M * M * M), edge(3 * M * M * M);
-  int cubes = 0;
-  for (int z = 0; z < N; ++z)
-  {
-    for (int y = 0; y < N; ++y)
-    {
-      for (int x = 0; x < N; ++x)
-      {
-        if (!box[std::size_t(At(x, y, z))])
-        {
-          continue;
-        }
-        ++cubes;
-        for (int c = 0; c < 8; ++c)
-        {
-          vertex[std::size_t((x + (c & 1)) + M * ((y + ((c >> 1) & 1)) + M * (z + ((c >> 2) & 1))))] = true;
-        }
-        // Edges along axis a start at a corner whose a-coordinate is the cube's; faces normal to a likewise.
-        for (int a = 0; a < 3; ++a)
-        {
-          for (int u = 0; u < 2; ++u)
-          {
-            for (int w = 0; w < 2; ++w)
-            {
-              int p[3] = { x, y, z };
-              p[(a + 1) % 3] += u;
-              p[(a + 2) % 3] += w;
-              edge[std::size_t(a + 3 * (p[0] + M * (p[1] + M * p[2])))] = true;
-            }
-            int q[3] = { x, y, z };
-            q[a] += u;
-            face[std::size_t(a + 3 * (q[0] + M * (q[1] + M * q[2])))] = true;
-          }
-        }
-      }
-    }
-  }
-  auto count = [](const std::vector<bool> & marks) { return int(std::count(marks.begin(), marks.end(), true)); };
-  return count(vertex) - count(edge) + count(face) - cubes;
-}
-
 /** Simple by the definition: the set's 26-components, the complement's 6-components and the Euler characteristic are
- * the same with and without the centre voxel. */
+ * the same with and without the centre voxel (the 3x3x3 block in a box of complement). */
 bool
 SimpleByDefinition(foldfree::VoxelNeighbourhood neighbours)
 {
-  Box box{};
-  for (int bit = 0; bit < 27; ++bit)
+  foldfree::testing::VoxelSet block;
+  block.Size = { { 3, 3, 3 } };
+  block.Members.resize(27);
+  for (std::size_t bit = 0; bit < 27; ++bit)
   {
-    box[std::size_t(At(bit % 3 + 1, (bit / 3) % 3 + 1, bit / 9 + 1))] = bit == 13 || ((neighbours >> bit) & 1u);
+    block.Members[bit] = bit == 13 || ((neighbours >> bit) & 1u);
   }
-  const int components = Components(box, true, false);
-  const int background = Components(box, false, true);
-  const int euler = EulerCharacteristic(box);
-  box[std::size_t(At(2, 2, 2))] = false;
-  return Components(box, true, false) == components && Components(box, false, true) == background &&
-         EulerCharacteristic(box) == euler;
+  const auto with = foldfree::testing::TopologyOf(block);
+  block.Members[13] = false;
+  const auto without = foldfree::testing::TopologyOf(block);
+  return with[0] == without[0] && with[1] == without[1] && with[2] == without[2];
 }
 
 constexpr foldfree::VoxelNeighbourhood All = ((foldfree::VoxelNeighbourhood{ 1 } << 27) - 1) & ~(1u << 13);
