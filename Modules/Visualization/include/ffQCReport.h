@@ -91,6 +91,11 @@ struct QCHistogram
 QCHistogram
 MakeHistogram(const std::vector<double> & values, int bins, double minimum, double maximum);
 
+/** MakeHistogram over the range of the finite values widened to hold every value of `alsoShown` (e.g. det J = 0 and
+ * 1, so that where folding starts is on the axis); [0, 1] when there is nothing, one unit wide when it is one value. */
+QCHistogram
+MakeHistogramHolding(const std::vector<double> & values, int bins, const std::vector<double> & alsoShown);
+
 /** Escapes &, <, >, " and ' for HTML text and attribute values. */
 std::string
 EscapeHTML(const std::string & text);
@@ -154,7 +159,6 @@ private:
   std::vector<std::array<std::string, 4>> m_Summary;
   std::vector<std::array<std::string, 4>> m_Provenance;
   std::string m_Body;
-  bool m_HasViews{ false };
   bool m_HasFlicker{ false };
   bool m_HasOverlay{ false };
   bool m_HasMarkers{ false };

@@ -132,32 +132,10 @@ AddValueHistogram(QCReport & report,
                   double mark,
                   const std::string & markLabel)
 {
-  std::vector<double> list(values.data(), values.data() + values.size());
-  double low = INFINITY;
-  double high = -INFINITY;
-  for (const double value : list)
-  {
-    if (std::isfinite(value))
-    {
-      low = std::min(low, value);
-      high = std::max(high, value);
-    }
-  }
-  if (!(low <= high))
-  {
-    low = 0.0;
-    high = 1.0;
-  }
-  if (std::isfinite(mark))
-  {
-    low = std::min(low, mark);
-    high = std::max(high, mark);
-  }
-  if (!(low < high))
-  {
-    high = low + 1.0;
-  }
-  QCHistogram histogram = MakeHistogram(list, 80, low, high);
+  QCHistogram histogram =
+    MakeHistogramHolding(std::vector<double>(values.data(), values.data() + values.size()),
+                         80,
+                         std::isfinite(mark) ? std::vector<double>{ mark } : std::vector<double>{});
   histogram.Title = title;
   histogram.Quantity = quantity;
   histogram.Mark = mark;

@@ -255,30 +255,12 @@ ReadPNGFile(const std::string & path)
 QCHistogram
 MakeHistogram(const std::vector<double> & values, int bins, double minimum, double maximum)
 {
-  QCHistogram histogram;
-  bins = std::max(bins, 1);
   if (!(minimum < maximum))
   {
-    minimum = INFINITY;
-    maximum = -INFINITY;
-    for (const double value : values)
-    {
-      if (std::isfinite(value))
-      {
-        minimum = std::min(minimum, value);
-        maximum = std::max(maximum, value);
-      }
-    }
-    if (!(minimum <= maximum))
-    {
-      minimum = 0.0;
-      maximum = 1.0;
-    }
-    if (!(minimum < maximum))
-    {
-      maximum = minimum + 1.0;
-    }
+    return MakeHistogramHolding(values, bins, {});
   }
+  QCHistogram histogram;
+  bins = std::max(bins, 1);
   histogram.Edges.resize(static_cast<std::size_t>(bins) + 1);
   for (int k = 0; k <= bins; ++k)
   {
@@ -307,6 +289,34 @@ MakeHistogram(const std::vector<double> & values, int bins, double minimum, doub
     }
   }
   return histogram;
+}
+
+QCHistogram
+MakeHistogramHolding(const std::vector<double> & values, int bins, const std::vector<double> & alsoShown)
+{
+  double minimum = INFINITY;
+  double maximum = -INFINITY;
+  for (const std::vector<double> * list : { &values, &alsoShown })
+  {
+    for (const double value : *list)
+    {
+      if (std::isfinite(value))
+      {
+        minimum = std::min(minimum, value);
+        maximum = std::max(maximum, value);
+      }
+    }
+  }
+  if (!(minimum <= maximum))
+  {
+    minimum = 0.0;
+    maximum = 1.0;
+  }
+  if (!(minimum < maximum))
+  {
+    maximum = minimum + 1.0;
+  }
+  return MakeHistogram(values, bins, minimum, maximum);
 }
 
 std::string
@@ -439,7 +449,6 @@ QCReport::AddViews(const std::string & caption, const std::vector<QCView> & view
   }
   html << "</figure>\n";
   m_Body += html.str();
-  m_HasViews = true;
 }
 
 void

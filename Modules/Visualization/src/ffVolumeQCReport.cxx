@@ -417,21 +417,9 @@ AddSmallestJacobianSlices(QCReport & report,
 void
 AddJacobianHistogram(QCReport & report, const ScalarVolume & jacobian, const std::string & title)
 {
-  std::vector<double> values(jacobian.Values.begin(), jacobian.Values.end());
-  double low = INFINITY;
-  double high = -INFINITY;
-  for (const double value : values)
-  {
-    if (std::isfinite(value))
-    {
-      low = std::min(low, value);
-      high = std::max(high, value);
-    }
-  }
   // The range always holds 0 and 1, so that where folding starts and where the map preserves volume are on the axis.
-  low = std::min(std::isfinite(low) ? low : 0.0, 0.0);
-  high = std::max(std::isfinite(high) ? high : 1.0, 1.0);
-  QCHistogram histogram = MakeHistogram(values, 100, low, high);
+  QCHistogram histogram =
+    MakeHistogramHolding(std::vector<double>(jacobian.Values.begin(), jacobian.Values.end()), 100, { 0.0, 1.0 });
   histogram.Title = title;
   histogram.Quantity = "det J";
   histogram.Mark = 0.0;
